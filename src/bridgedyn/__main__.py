@@ -1,0 +1,5 @@
+"""``python -m bridgedyn`` runs the command-line interface."""
+
+from bridgedyn.cli import main
+
+raise SystemExit(main())

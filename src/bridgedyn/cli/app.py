@@ -1,0 +1,55 @@
+"""The Typer application, its error handling and the ``main`` entry point."""
+
+from __future__ import annotations
+
+import importlib
+import sys
+
+import click
+import typer
+
+from bridgedyn.errors import InputError
+
+app = typer.Typer(
+    name="bridgedyn",
+    help="Dynamic analysis of road bridges, curved and straight, under heavy vehicles.",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+)
+
+#: Modules that define subcommands; each registers on ``app`` when imported.
+COMMAND_MODULES: tuple[str, ...] = (
+    "bridgedyn.cli.examples",
+)
+
+
+def _load_commands() -> None:
+    for name in COMMAND_MODULES:
+        importlib.import_module(name)
+
+
+def fail(message: str) -> typer.Exit:
+    """Print one error line on stderr and return the exit to raise (status 2)."""
+    typer.echo(f"error: {message}", err=True)
+    return typer.Exit(code=2)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the command line; return the process exit status (0 ok, 1 untrusted result, 2 bad input)."""
+    _load_commands()
+    args = sys.argv[1:] if argv is None else list(argv)
+    try:
+        app(args=args, prog_name="bridgedyn", standalone_mode=False)
+    except InputError as exc:
+        typer.echo(f"error: {exc}", err=True)
+        return 2
+    except click.exceptions.Exit as exc:
+        return int(exc.exit_code or 0)
+    except click.exceptions.Abort:
+        typer.echo("aborted", err=True)
+        return 130
+    except click.ClickException as exc:
+        typer.echo(f"error: {exc.format_message()}", err=True)
+        return 2
+    return 0
