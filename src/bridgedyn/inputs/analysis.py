@@ -1,0 +1,171 @@
+"""The ``[analysis]`` table of a scenario: speeds, method, integrator, path and iteration.
+
+Units: speeds in km/h (``speeds_kmh``, the only field that says so), every
+other length in m, time in s. The defaults reproduce the paper's case study
+(Schmidt & Mazzilli 2017, section 3): 40, 60 and 80 km/h, the iterative method
+with a 1 % tolerance on the spectral deviation of eq. 10, the whole moving load
+on the deck node under the vehicle's centre of mass, the vehicle 3.15 m off the
+deck axis, Newmark's average-acceleration rule.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Any, Literal
+
+from pydantic import Field, model_validator
+
+from bridgedyn.errors import InputError
+from bridgedyn.inputs.base import Frozen
+
+#: A speed [km/h]: finite and > 0.
+SpeedKmh = Annotated[float, Field(gt=0.0, le=400.0, allow_inf_nan=False)]
+FiniteFloat = Annotated[float, Field(allow_inf_nan=False)]
+
+
+class NewmarkInput(Frozen):
+    """Parameters of the Newmark / HHT-alpha integrator (``[analysis.newmark]``).
+
+    ``beta`` and ``gamma`` left out give the average-acceleration rule (1/4,
+    1/2) for ``alpha = 0`` and Hilber-Hughes-Taylor's values
+    ``(1 - alpha)^2 / 4`` and ``1/2 - alpha`` otherwise.
+    """
+
+    beta: float | None = Field(None, gt=0.0, le=1.0, description="Newmark beta [-]")
+    gamma: float | None = Field(None, ge=0.0, le=1.0, description="Newmark gamma [-]")
+    alpha: float = Field(0.0, ge=-1.0 / 3.0, le=0.0, description="HHT alpha in [-1/3, 0]")
+
+
+class AnalysisInput(Frozen):
+    """What to run: speeds, method, load distribution, time step, vehicle path, iteration.
+
+    Attributes
+    ----------
+    speeds_kmh : list of float
+        Vehicle speeds [km/h], each in (0, 400]; one run per speed.
+    method : {"iterative", "moving-force"}
+        The paper's iterative method (Fig. 9) or its first iteration only
+        (rigid-deck contact forces as a moving load).
+    integrator : {"newmark", "modal"}
+        Direct Newmark on the full model, or modal superposition over
+        ``n_modes`` modes with a static correction for the others.
+    load_mode : {"node", "consistent", "wheels"}
+        Where the load goes: the deck node nearest the centre of mass (the
+        paper), the element under it by its shape functions, or each tyre
+        force at its own wheel.
+    dt : float or None
+        Time step [s], > 0; None chooses it from the vehicle and bridge
+        frequencies and the shortest roughness wavelength at the speed.
+    tolerance_percent : float
+        Convergence limit of the eq. 10 deviation [%], > 0.
+    max_iterations : int
+        Largest number of iterations, the rigid-deck one included.
+    relaxation : float
+        Under-relaxation of the equivalent irregularity, in (0, 1]; 1 = none.
+    irregularity_from : {"centre", "wheels"}
+        Eq. 9 from the deck motion at the centre of mass (the paper) or under
+        each wheel.
+    lane_offset : float
+        Lateral offset of the vehicle axis from the deck axis [m], positive to
+        the left of the direction of increasing station (paper: 3.15 m).
+    direction : {"forward", "reverse"}
+        Travel towards increasing ("forward") or decreasing station.
+    entry_station : float or None
+        Station of the centre of mass at t = 0 [m]; None starts the vehicle
+        ``approach_length`` before the deck end it enters by.
+    approach_length : float
+        Road driven before the deck [m], >= 0.
+    approach : {"smooth", "rough"}
+        Whether that approach road is smooth or carries the road profile.
+    history_stations : list of float or None
+        Stations [m] whose time histories are kept; None = the span midpoints.
+    n_modes : int
+        Bridge modes computed (Table 3 prints the first six) and, for the
+        modal integrator, retained.
+    newmark : NewmarkInput
+        Integrator parameters.
+    start_from : {"rest", "self-weight"}
+        Initial state of the bridge. Both give the same response to the moving
+        vehicle (the model is linear); "self-weight" adds the static deflection
+        under the bridge's own weight to the stored histories.
+    """
+
+    speeds_kmh: list[SpeedKmh] = Field(default_factory=lambda: [40.0, 60.0, 80.0], min_length=1)
+    method: Literal["iterative", "moving-force"] = "iterative"
+    integrator: Literal["newmark", "modal"] = "newmark"
+    load_mode: Literal["node", "consistent", "wheels"] = "node"
+    dt: float | None = Field(None, gt=0.0, le=1.0, allow_inf_nan=False)
+    tolerance_percent: float = Field(1.0, gt=0.0, le=100.0)
+    max_iterations: int = Field(10, ge=1, le=100)
+    relaxation: float = Field(1.0, gt=0.0, le=1.0)
+    irregularity_from: Literal["centre", "wheels"] = "centre"
+    lane_offset: FiniteFloat = 3.15
+    direction: Literal["forward", "reverse"] = "forward"
+    entry_station: FiniteFloat | None = None
+    approach_length: float = Field(0.0, ge=0.0, le=10_000.0)
+    approach: Literal["smooth", "rough"] = "smooth"
+    history_stations: list[FiniteFloat] | None = Field(None, min_length=1)
+    n_modes: int = Field(30, ge=1, le=2000)
+    newmark: NewmarkInput = Field(default_factory=NewmarkInput)
+    start_from: Literal["rest", "self-weight"] = "rest"
+
+    @model_validator(mode="after")
+    def _distinct_speeds(self) -> AnalysisInput:
+        seen: set[float] = set()
+        for i, v in enumerate(self.speeds_kmh):
+            if v in seen:
+                msg = f"speeds_kmh[{i}] = {v} is given twice; each speed once"
+                raise ValueError(msg)
+            seen.add(v)
+        return self
+
+    def with_speeds(self, speeds_kmh: list[float] | tuple[float, ...]) -> AnalysisInput:
+        """A copy with other speeds [km/h], validated (key path ``analysis.speeds_kmh``)."""
+        from bridgedyn.inputs.base import validate
+
+        data = self.model_dump()
+        data["speeds_kmh"] = list(speeds_kmh)
+        return validate(AnalysisInput, data, "analysis")
+
+    def path_options(self) -> dict[str, Any]:
+        """Keyword arguments describing the vehicle path (lane, direction, entry, approach)."""
+        return {
+            "lane_offset": self.lane_offset,
+            "direction": self.direction,
+            "entry_station": self.entry_station,
+            "approach_length": self.approach_length,
+            "approach": self.approach,
+        }
+
+    def to_options(self):
+        """The coupling's :class:`~bridgedyn.coupling.iteration.IterationOptions`."""
+        from bridgedyn.coupling.iteration import IterationOptions
+
+        nm = self.newmark
+        values: dict[str, Any] = {
+            "tolerance_percent": self.tolerance_percent,
+            "max_iterations": self.max_iterations,
+            "relaxation": self.relaxation,
+            "irregularity_from": self.irregularity_from,
+            "load_mode": self.load_mode,
+            "integrator": self.integrator,
+            "n_modes": self.n_modes,
+            "beta": nm.beta,
+            "gamma": nm.gamma,
+            "alpha": nm.alpha,
+            "dt": self.dt,
+            "start_from": self.start_from,
+            "history_stations": (None if self.history_stations is None
+                                 else tuple(self.history_stations)),
+        }
+        return _build_options(IterationOptions, values)
+
+
+def _build_options(cls, values: dict[str, Any]):
+    """Construct ``cls`` from the fields it has; an unknown field is a programming error."""
+    import dataclasses
+
+    names = {f.name for f in dataclasses.fields(cls)}
+    missing = sorted(set(values) - names)
+    if missing:
+        raise InputError("analysis", missing, f"not supported by {cls.__name__} in this version")
+    return cls(**values)
