@@ -21,6 +21,10 @@ app = typer.Typer(
 #: Modules that define subcommands; each registers on ``app`` when imported.
 COMMAND_MODULES: tuple[str, ...] = (
     "bridgedyn.cli.examples",
+    "bridgedyn.cli.road",
+    "bridgedyn.cli.modes",
+    "bridgedyn.cli.study",
+    "bridgedyn.cli.run",
 )
 
 

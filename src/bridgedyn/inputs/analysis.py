@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from typing import Annotated, Any, Literal
 
-from pydantic import Field, model_validator
+from pydantic import Field, field_validator
 
 from bridgedyn.errors import InputError
 from bridgedyn.inputs.base import Frozen
@@ -70,10 +70,10 @@ class AnalysisInput(Frozen):
     direction : {"forward", "reverse"}
         Travel towards increasing ("forward") or decreasing station.
     entry_station : float or None
-        Station of the centre of mass at t = 0 [m]; None starts the vehicle
-        ``approach_length`` before the deck end it enters by.
+        Deck station where the vehicle enters [m]; None = the deck end it
+        drives onto (0 forward, the deck length in reverse).
     approach_length : float
-        Road driven before the deck [m], >= 0.
+        Distance the front axle travels before reaching the entry station [m], >= 0.
     approach : {"smooth", "rough"}
         Whether that approach road is smooth or carries the road profile.
     history_stations : list of float or None
@@ -108,15 +108,14 @@ class AnalysisInput(Frozen):
     newmark: NewmarkInput = Field(default_factory=NewmarkInput)
     start_from: Literal["rest", "self-weight"] = "rest"
 
-    @model_validator(mode="after")
-    def _distinct_speeds(self) -> AnalysisInput:
-        seen: set[float] = set()
-        for i, v in enumerate(self.speeds_kmh):
-            if v in seen:
-                msg = f"speeds_kmh[{i}] = {v} is given twice; each speed once"
+    @field_validator("speeds_kmh")
+    @classmethod
+    def _distinct_speeds(cls, speeds: list[float]) -> list[float]:
+        for i, v in enumerate(speeds):
+            if v in speeds[:i]:
+                msg = f"the speed {v} km/h is given twice (item [{i}]); give each speed once"
                 raise ValueError(msg)
-            seen.add(v)
-        return self
+        return speeds
 
     def with_speeds(self, speeds_kmh: list[float] | tuple[float, ...]) -> AnalysisInput:
         """A copy with other speeds [km/h], validated (key path ``analysis.speeds_kmh``)."""

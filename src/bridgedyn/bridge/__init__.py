@@ -1,0 +1,41 @@
+"""The bridge: 3D frame finite elements, assembly, static and modal analysis, bridge builder.
+
+Units: kN, m, s, t, rad throughout (moduli in kPa).
+"""
+
+from bridgedyn.bridge.analysis import (
+    MODE_CLASSES,
+    BridgeModes,
+    bridge_modes,
+    mode_type,
+    rayleigh_damping,
+    support_reactions,
+)
+from bridgedyn.bridge.element import local_mass, local_stiffness, rotation, shape_matrix
+from bridgedyn.bridge.frame import (
+    Assembly,
+    FrameModel,
+    assemble,
+    gravity_end_loads,
+    gravity_load,
+    static,
+)
+
+__all__ = [
+    "MODE_CLASSES",
+    "Assembly",
+    "BridgeModes",
+    "FrameModel",
+    "assemble",
+    "bridge_modes",
+    "gravity_end_loads",
+    "gravity_load",
+    "local_mass",
+    "local_stiffness",
+    "mode_type",
+    "rayleigh_damping",
+    "rotation",
+    "shape_matrix",
+    "static",
+    "support_reactions",
+]

@@ -1,0 +1,266 @@
+"""Modal analysis of an assembled frame, mode classification, Rayleigh damping, reactions.
+
+Mode types come from the modal kinetic energy split by direction in each node's
+local frame (for a deck: tangent, lateral, vertical): the share of a DOF group
+is ``Σ_d φ_d (M φ)_d`` over its DOFs, after rotating the mode into the node
+frames (the shares sum to one; with a consistent mass small negative parts are
+clipped). Groups: vertical bending (vertical translation and rotation about
+the lateral axis), lateral bending (lateral translation, rotation about the
+vertical), torsion (rotation about the tangent) and longitudinal (tangent
+translation). Units: kN, m, s, t, rad.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+
+from bridgedyn.bridge.frame import Assembly
+from bridgedyn.errors import InputError
+from bridgedyn.solvers.modal import modal, rayleigh_coefficients
+
+#: Classes of the energy shares, in the column order of ``BridgeModes.energy_shares``.
+MODE_CLASSES = ("vertical bending", "lateral bending", "torsion", "longitudinal")
+# Local node DOF (ux, uy, uz, rx, ry, rz in the node frame) -> class index.
+_CLASS_OF_LOCAL_DOF = np.array([3, 1, 0, 2, 0, 1])
+#: Names of the effective-mass columns.
+EFFECTIVE_MASS_AXES = ("X", "Y", "Z", "RX", "RY", "RZ")
+
+
+@dataclass(frozen=True)
+class BridgeModes:
+    """Natural modes of a frame with their classification.
+
+    Attributes
+    ----------
+    omega : ndarray (n_modes,)
+        Circular frequencies [rad/s], ascending.
+    phi : ndarray (n_free, n_modes)
+        Mass-normalised mode shapes in the free DOFs (``T @ phi`` gives all DOFs).
+    types : tuple of str
+        Mode type per mode: one of :data:`MODE_CLASSES`, or "A with B" when the
+        second largest share is at least ``combine_ratio`` times the largest.
+    energy_shares : ndarray (n_modes, 4)
+        Kinetic-energy fractions in the order of :data:`MODE_CLASSES`.
+    effective_masses : ndarray (n_modes, 6)
+        Effective modal masses Γ² [t, t·m²] for global X, Y, Z translations and
+        rotations RX, RY, RZ about ``reference_point``, Γ = φᵀ Tᵀ M_full r with r
+        the rigid-body motion of all nodes (supports included), i.e. the modal
+        participation in a uniform support motion (Chopra, Dynamics of
+        Structures, chapter 13).
+    effective_mass_ratios : ndarray (n_modes, 6)
+        ``effective_masses`` divided by the total rigid-body mass (inertia) of
+        the model in that direction, restrained nodes included; over all modes
+        a column sums to one for a free structure and to less than one when
+        part of the mass sits on the supports.
+    reference_point : ndarray (3,)
+        Point of the rotational influence vectors [m] (the centre of mass).
+    """
+
+    omega: np.ndarray
+    phi: np.ndarray
+    types: tuple[str, ...]
+    energy_shares: np.ndarray
+    effective_masses: np.ndarray
+    effective_mass_ratios: np.ndarray
+    reference_point: np.ndarray
+
+    @property
+    def frequencies_hz(self) -> np.ndarray:
+        """Natural frequencies [Hz]."""
+        return self.omega / (2.0 * np.pi)
+
+    @property
+    def periods(self) -> np.ndarray:
+        """Natural periods [s] (inf for a rigid-body mode)."""
+        with np.errstate(divide="ignore"):
+            return 2.0 * np.pi / self.omega
+
+
+def _node_frames(assembly: Assembly, node_frames) -> np.ndarray:
+    n = assembly.model.n_nodes
+    if node_frames is None:
+        return np.broadcast_to(np.eye(3), (n, 3, 3))
+    F = np.asarray(node_frames, dtype=float)
+    if F.shape != (n, 3, 3):
+        raise InputError("node_frames", F.shape, f"must have shape ({n}, 3, 3)")
+    err = np.abs(F @ F.transpose(0, 2, 1) - np.eye(3)).max(axis=(1, 2))
+    if np.any(~(err < 1e-6)):
+        i = int(np.argmax(~(err < 1e-6)))
+        raise InputError(f"node_frames[{i}]", F[i].tolist(), "rows must be orthonormal")
+    return F
+
+
+def _frame_rotation(frames) -> sp.csr_matrix:
+    """Block-diagonal Q (6 n x 6 n) rotating global node DOFs into the node frames."""
+    n = frames.shape[0]
+    blocks = np.zeros((n, 2, 3, 3))
+    blocks[:, 0] = blocks[:, 1] = frames
+    base = 3 * np.arange(2 * n)
+    rows = (base[:, None, None] + np.arange(3)[None, :, None]).repeat(3, axis=2)
+    cols = (base[:, None, None] + np.arange(3)[None, None, :]).repeat(3, axis=1)
+    return sp.csr_matrix((blocks.reshape(-1), (rows.ravel(), cols.ravel())), shape=(6 * n, 6 * n))
+
+
+def rigid_body_vectors(assembly: Assembly, reference_point=None) -> tuple[np.ndarray, np.ndarray]:
+    """Full-DOF rigid-body vectors for X, Y, Z, RX, RY, RZ and the reference point.
+
+    Returns
+    -------
+    r_full : ndarray (6 n_nodes, 6)
+    point : ndarray (3,)
+        ``reference_point`` or, by default, the centre of mass [m].
+    """
+    model = assembly.model
+    n = model.n_nodes
+    r = np.zeros((6 * n, 6))
+    for c in range(3):
+        r[c::6, c] = 1.0
+    if reference_point is None:
+        masses = np.array([r[:, c] @ (assembly.M_full @ r[:, c]) for c in range(3)])
+        moment = np.array([(assembly.M_full @ r[:, c]).reshape(n, 6)[:, c] @ model.nodes[:, c]
+                           for c in range(3)])
+        point = np.where(masses > 0, moment / np.where(masses > 0, masses, 1.0), 0.0)
+    else:
+        point = np.asarray(reference_point, dtype=float)
+    x = model.nodes - point
+    for c in range(3):
+        e = np.eye(3)[c]
+        u = np.cross(e, x)  # rotation about axis c: u = e × x
+        for a in range(3):
+            r[a::6, 3 + c] = u[:, a]
+        r[3 + c::6, 3 + c] = 1.0
+    return r, point
+
+
+def mode_type(shares, combine_ratio: float = 0.5) -> str:
+    """Name of a mode from its energy shares in the order of :data:`MODE_CLASSES`.
+
+    The largest share names the mode; when the second largest is at least
+    ``combine_ratio`` times the largest, it is "largest with second", e.g.
+    "lateral bending with torsion".
+    """
+    s = np.asarray(shares, dtype=float)
+    order = np.argsort(-s, kind="stable")
+    name = MODE_CLASSES[order[0]]
+    if s[order[1]] >= combine_ratio * s[order[0]] and s[order[1]] > 0:
+        name = f"{name} with {MODE_CLASSES[order[1]]}"
+    return name
+
+
+def bridge_modes(assembly: Assembly, n_modes: int, *, node_frames=None,
+                 reference_point=None, combine_ratio: float = 0.5) -> BridgeModes:
+    """Lowest natural modes, classified by kinetic energy in the node frames.
+
+    Parameters
+    ----------
+    assembly : Assembly
+    n_modes : int
+        Number of modes (dense solve for small models, sparse shift-invert
+        above :mod:`bridgedyn.solvers.modal`'s limit).
+    node_frames : ndarray (n_nodes, 3, 3), optional
+        Rows e_x (tangent), e_y (lateral), e_z (vertical) of each node's frame
+        in global coordinates; default the global axes.
+    reference_point : array_like (3,), optional
+        Point for the rotational effective masses; default the centre of mass.
+    combine_ratio : float
+        Second share / largest share from which a mode is named "A with B".
+
+    Returns
+    -------
+    BridgeModes
+    """
+    if not 0.0 < combine_ratio <= 1.0:
+        raise InputError("combine_ratio", combine_ratio, "must lie in (0, 1]")
+    frames = _node_frames(assembly, node_frames)
+    res = modal(assembly.K, assembly.M, n_modes)
+    phi = res.phi
+    # Kinetic-energy shares per DOF group in the node frames.
+    Q = _frame_rotation(frames)
+    phi_full = assembly.T @ phi
+    loc = Q @ phi_full
+    m_loc = Q @ (assembly.M_full @ phi_full)
+    contrib = (loc * m_loc).reshape(assembly.model.n_nodes, 6, -1).sum(axis=0)
+    shares = np.zeros((phi.shape[1], len(MODE_CLASSES)))
+    for d, c in enumerate(_CLASS_OF_LOCAL_DOF):
+        shares[:, c] += contrib[d]
+    shares = np.clip(shares, 0.0, None)
+    total = shares.sum(axis=1, keepdims=True)
+    shares = shares / np.where(total > 0, total, 1.0)
+    types = tuple(mode_type(row, combine_ratio) for row in shares)
+    # Effective masses: Γ = φᵀ Tᵀ M_full r, the load of a rigid support motion r (its
+    # consistent-mass coupling to the supports included); ratios to the total rigid-body mass.
+    r_full, point = rigid_body_vectors(assembly, reference_point)
+    Mr_full = assembly.M_full @ r_full
+    gamma = phi.T @ (assembly.T.T @ Mr_full)
+    m_eff = gamma**2
+    total_rigid = np.einsum("ij,ij->j", r_full, Mr_full)
+    ratios = m_eff / np.where(total_rigid > 0, total_rigid, np.inf)
+    return BridgeModes(omega=res.omega, phi=phi, types=types, energy_shares=shares,
+                       effective_masses=m_eff, effective_mass_ratios=ratios,
+                       reference_point=point)
+
+
+def rayleigh_damping(assembly: Assembly, modes: BridgeModes, zeta: float,
+                     pair: tuple[int, int] = (1, 2)) -> tuple[sp.csc_matrix, float, float]:
+    """Rayleigh damping ``C = a0 M + a1 K`` with ratio ``zeta`` at two modes.
+
+    Parameters
+    ----------
+    assembly : Assembly
+    modes : BridgeModes
+    zeta : float
+        Damping ratio (the paper: 0.025).
+    pair : (int, int)
+        1-based mode numbers (the paper: modes 1 and 2).
+
+    Returns
+    -------
+    C : scipy.sparse.csc_matrix (n_free, n_free) [kN·s/m]
+    a0 : float [1/s]
+    a1 : float [s]
+    """
+    n = modes.omega.size
+    i, j = pair
+    if not (1 <= i <= n and 1 <= j <= n and i != j):
+        raise InputError("damping.modes", pair, f"two different mode numbers in 1..{n}")
+    a0, a1 = rayleigh_coefficients(modes.omega[i - 1], modes.omega[j - 1], zeta)
+    C = (a0 * assembly.M + a1 * assembly.K).tocsc()
+    return C, a0, a1
+
+
+def support_reactions(assembly: Assembly, u_free, f_full=None) -> np.ndarray:
+    """Forces exerted by the ground on the structure, per node, global axes.
+
+    At restrained DOFs the reaction is the residual ``K_full u_full − f_full``
+    (elements and connectors, without the springs to ground); at springs to
+    ground it is ``−k u``. Restrained DOFs should be on nodes that are not
+    rigid-link slaves or rigid-connector nodes, else the residual also contains
+    the constraint force of the link.
+
+    Parameters
+    ----------
+    assembly : Assembly
+    u_free : ndarray (n_free,)
+        Static displacements [m, rad].
+    f_full : ndarray (6 n_nodes,), optional
+        Applied loads in all DOFs [kN, kN·m] (e.g. ``gravity_load(a, full=True)``);
+        default none.
+
+    Returns
+    -------
+    ndarray (n_nodes, 6)
+        [Fx, Fy, Fz, Mx, My, Mz] [kN, kN·m]; zero at nodes without supports.
+    """
+    model = assembly.model
+    u = assembly.T @ np.asarray(u_free, dtype=float)
+    f = np.zeros_like(u) if f_full is None else np.asarray(f_full, dtype=float)
+    if f.shape != u.shape:
+        raise InputError("f_full", f.shape, f"must have shape ({u.size},)")
+    k = model.node_springs.ravel()
+    residual = assembly.K_full @ u - k * u - f
+    fixed = model.restraints.ravel()
+    out = np.where(fixed, residual, 0.0) - np.where(fixed, 0.0, k * u)
+    return out.reshape(model.n_nodes, 6)

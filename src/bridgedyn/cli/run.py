@@ -1,0 +1,149 @@
+"""``bridgedyn run``: the paper's iterative vehicle-bridge analysis of a scenario, end to end."""
+
+from __future__ import annotations
+
+import math
+import sys
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from bridgedyn.cli.app import app
+from bridgedyn.errors import InputError
+
+#: The built-in scenario run when no scenario is given: the paper's case study.
+PAPER_CASE = "anhanguera-900"
+
+
+def parse_speeds(text: str) -> list[float]:
+    """Speeds [km/h] from ``"40,60,80"``; each must be a finite number > 0."""
+    allowed = "comma-separated speeds in km/h, each a number > 0, e.g. --speeds 40,60,80"
+    items = [s.strip() for s in text.split(",")]
+    if not text.strip() or any(not s for s in items):
+        raise InputError("--speeds", text, allowed)
+    speeds = []
+    for s in items:
+        try:
+            v = float(s)
+        except ValueError:
+            raise InputError("--speeds", s, allowed) from None
+        if not (math.isfinite(v) and v > 0.0):
+            raise InputError("--speeds", s, allowed)
+        speeds.append(v)
+    return speeds
+
+
+class _ProgressBar:
+    """A rich progress bar with one task per speed, advanced per iteration."""
+
+    def __init__(self, console, speeds_kmh, max_iterations: int) -> None:
+        from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+        self.max_iterations = max_iterations
+        self.progress = Progress(TextColumn("{task.description}"), BarColumn(),
+                                 TextColumn("{task.fields[status]}"), TimeElapsedColumn(),
+                                 console=console, transient=False)
+        self.tasks = {v: self.progress.add_task(f"{v:g} km/h", total=max_iterations,
+                                                status="waiting", start=False)
+                      for v in speeds_kmh}
+
+    def __enter__(self):
+        self.progress.__enter__()
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.progress.__exit__(*exc)
+
+    def __call__(self, event) -> None:
+        task = self.tasks.get(event.speed_kmh)
+        if task is None:
+            return
+        self.progress.start_task(task)
+        if event.stage == "done":
+            status = "converged" if event.converged else "NOT converged"
+            self.progress.update(task, completed=self.max_iterations, status=status)
+            return
+        dev = "" if event.deviation_percent is None else f", deviation {event.deviation_percent:+.2f} %"
+        self.progress.update(task, completed=min(event.iteration, self.max_iterations),
+                             status=f"iteration {event.iteration}{dev}")
+
+
+@app.command("run")
+def run(
+    scenario: Annotated[str | None, typer.Argument(
+        help=f"Scenario TOML file or built-in example name; default: the paper's case "
+             f"study ({PAPER_CASE}).")] = None,
+    out: Annotated[Path, typer.Option(
+        "--out", "-o", help="Output folder for results.nc, summary.json, figures/ and the "
+                            "scenario copy.")] = Path("bridgedyn-out"),
+    speeds: Annotated[str | None, typer.Option(
+        "--speeds", help="Comma-separated speeds in km/h (e.g. 40,60,80); overrides "
+                         "analysis.speeds_kmh.")] = None,
+    no_figures: Annotated[bool, typer.Option(
+        "--no-figures", help="Skip the PNG figures.")] = False,
+    quiet: Annotated[bool, typer.Option(
+        "--quiet", "-q", help="No progress bar and no tables; only errors and warnings.")] = False,
+) -> None:
+    """Run the iterative vehicle-bridge analysis of a scenario and write its results.
+
+    With no SCENARIO, runs the paper's case study (Anhanguera bridge, 3C truck,
+    40, 60 and 80 km/h) and prints Tables 3, 4 and 5 beside the paper's values.
+    Exit status: 0 trusted result, 1 a speed did not converge or a result
+    carries a trust warning, 2 bad input.
+    """
+    from rich.console import Console
+    from rich.markup import escape
+
+    from bridgedyn.inputs.scenario import load_scenario
+    from bridgedyn.results import store
+    from bridgedyn.results.summary import all_warnings, is_trusted
+    from bridgedyn.run import run_scenario
+
+    new_speeds = None if speeds is None else parse_speeds(speeds)
+    source = PAPER_CASE if scenario is None else scenario
+    sc = load_scenario(source)
+    if new_speeds is not None:
+        sc = sc.with_speeds(new_speeds)
+    reference = source == PAPER_CASE
+    console = Console(file=sys.stdout, width=max(Console().width, 140))
+    err = Console(file=sys.stderr, width=max(Console(stderr=True).width, 100))
+
+    if quiet:
+        result = run_scenario(sc)
+    else:
+        bar = _ProgressBar(err, sc.analysis.speeds_kmh, sc.analysis.max_iterations)
+        with bar:
+            result = run_scenario(sc, progress=bar)
+    store.write_run(result, out, figures=not no_figures, command=["bridgedyn", *sys.argv[1:]])
+
+    if not quiet:
+        for table in _tables(result, reference):
+            console.print(table.to_rich())
+        console.print(f"results written to {out}/ ({store.RESULTS_FILE}, {store.SUMMARY_FILE}, "
+                      f"{store.SCENARIO_FILE}, {store.PROVENANCE_FILE}"
+                      f"{'' if no_figures else ', figures/'})")
+    if not is_trusted(result):
+        err.print("[bold red]WARNING: these results cannot be trusted as they stand:[/]")
+        for r in result.runs:
+            if not r.converged:
+                err.print(f"[red]  {r.speed_kmh:g} km/h: did not converge in "
+                          f"{len(r.iterations)} iterations[/]")
+        for w in all_warnings(result):
+            err.print(f"[red]  {escape(w)}[/]")
+        raise typer.Exit(code=1)
+
+
+def _tables(result, reference: bool):
+    from bridgedyn.results import tables
+    from bridgedyn.results.summary import deviation_between
+
+    out = []
+    bm, vm = result.bridge_modes, result.vehicle_modes
+    if bm is not None and vm is not None:
+        out.append(tables.table3(bm.frequencies_hz, bm.types, vm.frequencies_hz, vm.labels,
+                                 reference=reference))
+    if any(len(r.iterations) > 1 for r in result.runs) or reference:
+        out.append(tables.table4(result.runs, deviation_between, reference=reference))
+    out.append(tables.table5(result.runs, reference=reference))
+    return out

@@ -1,0 +1,108 @@
+"""``bridgedyn study`` and ``bridgedyn study-report``: many runs on Dask, and their report."""
+
+from __future__ import annotations
+
+import importlib
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+
+from bridgedyn.cli.app import app
+from bridgedyn.errors import InputError
+
+
+def _import_function(spec: str) -> Any:
+    module, _, name = spec.partition(":")
+    try:
+        fn = getattr(importlib.import_module(module), name)
+    except (ImportError, AttributeError, ValueError):
+        raise InputError("--run-function", spec,
+                         "must be MODULE:NAME of an importable function") from None
+    return fn
+
+
+class _Bar:
+    """A rich progress bar of runs done, failed and left (on stderr)."""
+
+    def __init__(self) -> None:
+        from rich.console import Console
+        from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+        self.progress = Progress(
+            TextColumn("runs"), BarColumn(), TextColumn("{task.completed}/{task.total} done"),
+            TextColumn("{task.fields[failed]} failed"), TextColumn("{task.fields[left]} left"),
+            TimeElapsedColumn(), console=Console(stderr=True))
+        self.task = None
+
+    def __call__(self, p) -> None:
+        if self.task is None:
+            self.task = self.progress.add_task("study", total=p.total, failed=0, left=p.left)
+        self.progress.update(self.task, completed=p.done, failed=p.failed, left=p.left)
+
+    def __enter__(self) -> _Bar:
+        self.progress.start()
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.progress.stop()
+
+
+@app.command("study")
+def study(
+    study_file: Annotated[Path, typer.Argument(help="Study file (TOML): base scenario, grid, "
+                                                    "random draws.")],
+    out: Annotated[Path, typer.Option("--out", help="Results folder; runs already stored "
+                                                    "there are not run again.")],
+    scheduler: Annotated[str | None, typer.Option(
+        "--scheduler", help="Address of an existing Dask scheduler (tcp://host:8786); default "
+                            "a local cluster.")] = None,
+    workers: Annotated[int | None, typer.Option(
+        "--workers", min=1, help="Worker processes of the local cluster (default: one per "
+                                 "core).")] = None,
+    run_function: Annotated[str | None, typer.Option(
+        "--run-function", help="MODULE:NAME of another run function (advanced; default the "
+                               "end-to-end run).")] = None,
+) -> None:
+    """Run a study of many runs on Dask, storing each run as it finishes.
+
+    Stopping it (Ctrl-C) or losing a worker loses nothing: the same command
+    resumes and runs only what is missing. Exit status 0 when every run is
+    stored and converged, 1 when some failed, did not converge or are
+    missing, 2 for bad input.
+    """
+    from bridgedyn.study import plan_study, run_study
+
+    fn = _import_function(run_function) if run_function else None
+    plan = plan_study(study_file)
+    with _Bar() as bar:
+        outcome = run_study(plan, out, scheduler=scheduler, n_workers=workers, progress=bar,
+                            run_function=fn)
+    typer.echo(f"{outcome.total} runs planned: {outcome.resumed} already stored, "
+               f"{outcome.ran} run now ({outcome.failed} failed, {outcome.not_converged} not "
+               f"converged) in {outcome.elapsed_s:.1f} s; results in {out / 'study.nc'}")
+    if not outcome.complete:
+        typer.echo(f"WARNING: {outcome.total - outcome.resumed - outcome.ran} runs are "
+                   "missing (workers lost); run the same command again to finish.", err=True)
+    if outcome.failed or outcome.not_converged:
+        typer.echo(f"WARNING: {outcome.failed + outcome.not_converged} runs failed or did not "
+                   "converge; their reasons are in the report (bridgedyn study-report).",
+                   err=True)
+    if not outcome.complete or outcome.failed or outcome.not_converged:
+        raise typer.Exit(code=1)
+
+
+@app.command("study-report")
+def study_report(
+    out: Annotated[Path, typer.Argument(help="Results folder of a study.")],
+    report_dir: Annotated[Path | None, typer.Option(
+        "--report-dir", help="Where to write (default OUT/report).")] = None,
+) -> None:
+    """Write a study's statistics (CSV, Markdown) and figures (PNG): DAF-speed with bands,
+    histograms, sensitivities."""
+    from bridgedyn.study import write_report
+
+    if not (out / "study.json").is_file():
+        raise InputError("study-dir", str(out), "is not a study results folder (no study.json)")
+    paths = write_report(out, report_dir)
+    typer.echo(f"wrote {len(paths)} files in {paths[0].parent}")

@@ -1,0 +1,78 @@
+"""The spectral convergence measure of the iteration (eq. 10 of the paper).
+
+The paper compares the Fourier amplitudes A_w of the applied vertical force
+F_z of two consecutive iterations by their square root of the sum of squares
+(SRSS) over the N frequencies considered:
+
+.. math:: \\text{deviation} = \\left(\\frac{\\sqrt{\\sum_w A_{w,i}^2}}
+          {\\sqrt{\\sum_w A_{w,i-1}^2}} - 1\\right) \\cdot 100\\,\\%
+
+The amplitudes are the one-sided ``|rfft|`` of F_z scaled to the amplitude
+of a sinusoid (2/n, 1/n for the mean and Nyquist terms). The mean (static
+weight) is removed first, so that the measure compares the interaction
+forces (the paper's Figs. 13-15 show no 0 Hz line), and only the band
+``f_min <= f <= f_max`` counts (default: all frequencies above 0 Hz up to
+Nyquist). The sign tells whether the forces grew (+) or shrank (-).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from bridgedyn.errors import InputError
+
+
+def force_spectrum(force: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """One-sided amplitude spectrum of a force history, mean removed.
+
+    Parameters
+    ----------
+    force : ndarray (n_t,)
+        Force [kN] at constant step dt [s].
+    dt : float
+
+    Returns
+    -------
+    frequency_hz : ndarray (n_t // 2 + 1,)
+    amplitude : ndarray (n_t // 2 + 1,)
+        Amplitude of each harmonic [kN].
+    """
+    f = np.asarray(force, dtype=float)
+    if f.ndim != 1 or f.size < 2:
+        raise InputError("force", f.shape, "a 1-D history of at least two points")
+    if not dt > 0.0:
+        raise InputError("dt", dt, "must be > 0")
+    n = f.size
+    spec = np.abs(np.fft.rfft(f - f.mean())) * (2.0 / n)
+    spec[0] /= 2.0
+    if n % 2 == 0:
+        spec[-1] /= 2.0
+    return np.fft.rfftfreq(n, dt), spec
+
+
+def srss_deviation(amplitude: np.ndarray, previous: np.ndarray, frequency_hz: np.ndarray,
+                   *, f_min: float = 0.0, f_max: float | None = None) -> float:
+    """Eq. 10: SRSS of ``amplitude`` over SRSS of ``previous``, minus 1, in percent.
+
+    Both spectra must be on the same frequency grid; only ``f_min < f <= f_max``
+    (``f > 0`` by default) is used.
+    """
+    a = np.asarray(amplitude, dtype=float)
+    b = np.asarray(previous, dtype=float)
+    fr = np.asarray(frequency_hz, dtype=float)
+    if a.shape != b.shape or a.shape != fr.shape:
+        raise InputError("spectra", (a.shape, b.shape, fr.shape),
+                         "amplitudes and frequencies must share one grid")
+    band = (fr > f_min) & (fr <= (np.inf if f_max is None else f_max))
+    den = np.sqrt(np.sum(b[band] ** 2))
+    if not den > 0.0:
+        raise InputError("previous", float(den), "the previous spectrum is zero in the band")
+    return float((np.sqrt(np.sum(a[band] ** 2)) / den - 1.0) * 100.0)
+
+
+def deviation_percent(force: np.ndarray, previous_force: np.ndarray, dt: float, *,
+                      f_min: float = 0.0, f_max: float | None = None) -> float:
+    """Eq. 10 between two F_z histories of the same length [%]."""
+    fr, a = force_spectrum(force, dt)
+    _, b = force_spectrum(previous_force, dt)
+    return srss_deviation(a, b, fr, f_min=f_min, f_max=f_max)

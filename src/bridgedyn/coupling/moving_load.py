@@ -1,0 +1,192 @@
+"""The moving vehicle load on the deck (section 2.4, eqs. 4-8 of the paper).
+
+The tyre forces of the vehicle are reduced to five forces on the deck axis
+at the station of the vehicle's centre of mass (CM), about the section
+centroid, in the deck frame (e_x tangent, e_y left, e_z up):
+``[Fx, Fy, Fz, Mx, My, Mz]`` with Fx = 0. The sign conventions and the
+derivation are in ``docs/moving-load.md``; in short, with φ the
+superelevation (roll of the deck surface about +e_x, positive = surface
+falls to the right, as :class:`bridgedyn.bridge.model.DeckPoint`), the
+surface's in-plane lateral t = cos φ e_y + sin φ e_z and normal
+n = −sin φ e_y + cos φ e_z:
+
+* the static weight P = Σ P_i acts vertically at the vehicle CM, which is at
+  ``l t + (h + y_s) n`` from the centroid (l the lane offset, h the CM
+  height above the road, y_s the centroid depth below the deck surface);
+  the static wheel-load distribution adds its pitch moment m_y0 (eq. 8);
+* the centrifugal force Fc = m v² / R acts horizontally outwards at the CM.
+  **m is the total vehicle mass** by default: the deck must supply the
+  centripetal force of every mass that goes round the curve, the axles
+  included, so the total is the force the tyres transmit; the paper applies
+  Fc "at the centre of mass of the suspended mass", and using the total mass
+  there overstates the roll moment of the axles' share (12 % of the mass of
+  the 3C truck, carried at axle height, not at h) by a few kN·m only.
+  ``centrifugal_mass="sprung"`` gives the paper's literal reading;
+* the dynamic (interaction) forces f_d = f_w − P, m_x,d, m_y,d, perpendicular
+  to the deck surface, push the deck along −n at the vehicle's axis (the
+  physical sign: a tyre pressing harder pushes the deck down).
+
+.. math::
+
+    F_y &= -m v^2/R + f_d \\sin φ \\\\
+    F_z &= -P - f_d \\cos φ \\\\
+    M_x &= -P (l \\cos φ - H \\sin φ) + (m v^2 / R)(l \\sin φ + H \\cos φ)
+           - m_{x0} \\cos φ - f_d\\, l - m_{x,d} \\\\
+    M_y &= m_{y0} + m_{y,d} \\cos φ, \\qquad M_z = m_{y,d} \\sin φ
+
+with H = h + y_s. With the paper's angle α = −φ (its curve turns left and
+its deck rises to the outside) and its upward-positive interaction forces
+(f_wk = −f_d, m_xk = −m_x,d) these are eqs. 4, 5 and 6 term by term.
+
+``deck_load_history`` turns them into the sparse free-DOF load history;
+``"wheels"`` instead loads each tyre at its own station and lateral offset
+with the same decomposition (its static share at the CM height above the
+wheel, its dynamic part at the road surface), so that the sum over the
+wheels equals the condensed resultant whenever the static wheel loads are
+symmetric (Σ P_i y_i = 0). Units: kN, kN·m, m, s, t, rad.
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+import numpy as np
+import scipy.sparse as sp
+
+from bridgedyn.coupling.deck_operators import DeckOperators
+from bridgedyn.coupling.path import VehiclePath
+from bridgedyn.errors import InputError
+from bridgedyn.vehicle import condense_to_centre
+
+LOAD_MODES = ("node", "consistent", "wheels")
+
+
+def centrifugal_mass(vehicle, which: Literal["total", "sprung"] = "total") -> float:
+    """Mass [t] whose centrifugal force is applied: the total or the sprung (body) mass."""
+    if which == "total":
+        return float(vehicle.total_mass)
+    if which == "sprung":
+        return float(getattr(vehicle, "body_mass", vehicle.total_mass))
+    raise InputError("centrifugal_mass", which, "'total' or 'sprung'")
+
+
+def _inv_radius(radius: np.ndarray) -> np.ndarray:
+    r = np.asarray(radius, dtype=float)
+    with np.errstate(divide="ignore"):
+        return np.where(np.isfinite(r), 1.0 / np.where(np.isfinite(r), r, 1.0), 0.0)
+
+
+def condensed_deck_forces(vehicle, contact_forces: np.ndarray, path: VehiclePath,
+                          geometry: tuple[np.ndarray, np.ndarray, np.ndarray], *,
+                          centrifugal: Literal["total", "sprung"] = "total") -> np.ndarray:
+    """Eqs. 4-8: the five reduced forces at the CM station, deck frame, shape (6, n_t).
+
+    Parameters
+    ----------
+    vehicle : RoadVehicle
+    contact_forces : ndarray (n_wheels, n_t)
+        Static + dynamic tyre forces [kN], compression positive.
+    path : VehiclePath
+        Speed, lane offset and direction.
+    geometry : (phi, radius, y_s), each ndarray (n_t,)
+        Superelevation [rad], signed plan radius [m] and centroid depth [m]
+        at the CM station (see :meth:`DeckOperators.geometry`).
+    centrifugal : {"total", "sprung"}
+        Mass of the centrifugal force (module docstring).
+
+    Returns
+    -------
+    ndarray (6, n_t)
+        [Fx, Fy, Fz, Mx, My, Mz] [kN, kN·m], about the section centroid;
+        zero while the CM is off the deck.
+    """
+    phi, radius, ys = (np.asarray(g, dtype=float) for g in geometry)
+    F = np.asarray(contact_forces, dtype=float)
+    P_i = vehicle.static_wheel_loads()
+    total = condense_to_centre(vehicle, F)
+    static = condense_to_centre(vehicle, P_i)
+    sgn = path.sign                       # vehicle x, y -> deck ±x, ±y
+    P = float(static.f_w)
+    f_d = total.f_w - P
+    mx0, my0 = sgn * float(static.m_x), sgn * float(static.m_y)
+    mxd, myd = sgn * (total.m_x - static.m_x), sgn * (total.m_y - static.m_y)
+    l = path.lane_offset
+    H = vehicle.cm_height + ys
+    fc = centrifugal_mass(vehicle, centrifugal) * path.speed ** 2 * _inv_radius(radius)
+    c, s = np.cos(phi), np.sin(phi)
+    out = np.zeros((6, F.shape[1]))
+    out[1] = -fc + f_d * s
+    out[2] = -P - f_d * c
+    out[3] = (-P * (l * c - H * s) + fc * (l * s + H * c) - mx0 * c - f_d * l - mxd)
+    out[4] = my0 + myd * c
+    out[5] = myd * s
+    out[:, ~path.cm_on_deck] = 0.0
+    return out
+
+
+def wheel_deck_forces(vehicle, contact_forces: np.ndarray, path: VehiclePath,
+                      geometry: tuple[np.ndarray, np.ndarray, np.ndarray], *,
+                      centrifugal: Literal["total", "sprung"] = "total") -> np.ndarray:
+    """Each tyre's force on the deck at its own station, deck frame, (n_wheels, 6, n_t).
+
+    ``geometry`` arrays have shape (n_wheels, n_t) (at the wheel stations).
+    Wheel w carries its static load P_w vertically and the share P_w / P of
+    the centrifugal force, both at the CM height above the wheel, and its
+    dynamic force F_w − P_w along −n at the road surface, lateral offset
+    ``path.wheel_lateral[w]``; moments about the centroid at its station.
+    Zero for a wheel off the deck.
+    """
+    phi, radius, ys = (np.asarray(g, dtype=float) for g in geometry)
+    F = np.asarray(contact_forces, dtype=float)
+    P_i = vehicle.static_wheel_loads()[:, None]
+    d = F - P_i
+    e = path.wheel_lateral[:, None]
+    H = vehicle.cm_height + ys
+    share = P_i / P_i.sum()
+    fc = share * centrifugal_mass(vehicle, centrifugal) * path.speed ** 2 * _inv_radius(radius)
+    c, s = np.cos(phi), np.sin(phi)
+    out = np.zeros((F.shape[0], 6, F.shape[1]))
+    out[:, 1] = -fc + d * s
+    out[:, 2] = -P_i - d * c
+    out[:, 3] = -P_i * (e * c - H * s) + fc * (e * s + H * c) - d * e
+    out *= path.wheels_on_deck[:, None, :]
+    return out
+
+
+def deck_load_history(bridge, path: VehiclePath, forces: np.ndarray,
+                      mode: Literal["node", "consistent", "wheels"] = "node", *,
+                      operators: DeckOperators | None = None) -> sp.csc_matrix:
+    """Free-DOF load history of the moving vehicle, sparse (n_free, n_t) [kN, kN·m].
+
+    Parameters
+    ----------
+    bridge : BridgeModel
+    path : VehiclePath
+    forces : ndarray
+        (6, n_t) deck forces at the CM station for "node" / "consistent"
+        (:func:`condensed_deck_forces`), (n_wheels, 6, n_t) for "wheels"
+        (:func:`wheel_deck_forces`).
+    mode : {"node", "consistent", "wheels"}
+        "node": the whole load on the deck node nearest the CM (the paper);
+        "consistent": shape functions of the element under the CM; "wheels":
+        each tyre force at its own station (consistent loads there).
+    operators : DeckOperators, optional
+        Reuse a bridge's cached operators.
+    """
+    ops = operators if operators is not None else DeckOperators(bridge)
+    if mode in ("node", "consistent"):
+        g = np.asarray(forces, dtype=float)
+        if g.shape != (6, path.n_t):
+            raise InputError("forces", g.shape, f"(6, {path.n_t}) deck forces at the CM")
+        return ops.at(path.cm_station, mode).load(g)
+    if mode == "wheels":
+        g = np.asarray(forces, dtype=float)
+        n_w = path.wheel_x.size
+        if g.shape != (n_w, 6, path.n_t):
+            raise InputError("forces", g.shape, f"({n_w}, 6, {path.n_t}) per-wheel deck forces")
+        total = None
+        for w in range(n_w):
+            Fw = ops.at(path.wheel_stations[w], "consistent").load(g[w])
+            total = Fw if total is None else total + Fw
+        return total.tocsc()
+    raise InputError("load_mode", mode, f"one of {LOAD_MODES}")

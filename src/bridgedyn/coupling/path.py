@@ -1,0 +1,141 @@
+"""The vehicle's path over the deck: stations of the CM and the wheels in time.
+
+The vehicle travels at constant speed v along a lane parallel to the deck
+axis at the lateral offset l (deck frame e_y, positive to the left of the
+axis looking towards increasing station; the paper's eccentricity 3.15 m).
+Travelling ``"forward"`` (towards increasing station) the CM station is
+``s(t) = s0 + v t`` and wheel i, at ``x_i`` forward of the CM, is at
+``s(t) + x_i``; ``"reverse"`` mirrors both (``s0 − v t``, ``s(t) − x_i``) and
+the vehicle's left is the deck's right, so the lateral offset of wheel i on
+the deck is ``l + y_i`` forward and ``l − y_i`` reverse.
+
+At t = 0 the front axle is ``approach_length`` before the entry station;
+the run ends at the first step at which the rear axle has left the far end
+of the deck. Units: m, s.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+from typing import Literal
+
+import numpy as np
+
+from bridgedyn.errors import InputError, require_positive
+
+
+@dataclass(frozen=True, eq=False)
+class VehiclePath:
+    """Positions of a vehicle crossing the deck at constant speed.
+
+    Parameters
+    ----------
+    speed : float
+        [m/s], > 0.
+    dt : float
+        Time step [s], > 0.
+    deck_length : float
+        Length of the deck along its axis [m].
+    wheel_x, wheel_y : ndarray (n_wheels,)
+        Wheel positions forward and left of the CM in the vehicle frame [m].
+    lane_offset : float, optional
+        Lateral offset l of the vehicle's axis from the deck axis [m], deck e_y.
+    direction : {"forward", "reverse"}
+        Towards increasing or decreasing station.
+    entry_station : float, optional
+        Station where the vehicle enters the deck; default 0 forward,
+        ``deck_length`` in reverse.
+    approach_length : float, optional
+        Distance [m] the front axle travels before it reaches the entry station.
+    """
+
+    speed: float
+    dt: float
+    deck_length: float
+    wheel_x: np.ndarray
+    wheel_y: np.ndarray
+    lane_offset: float = 0.0
+    direction: Literal["forward", "reverse"] = "forward"
+    entry_station: float | None = None
+    approach_length: float = 0.0
+
+    def __post_init__(self) -> None:
+        require_positive("speed", self.speed)
+        require_positive("dt", self.dt)
+        require_positive("deck_length", self.deck_length)
+        if self.direction not in ("forward", "reverse"):
+            raise InputError("direction", self.direction, "'forward' or 'reverse'")
+        if not (self.approach_length >= 0.0 and np.isfinite(self.approach_length)):
+            raise InputError("approach_length", self.approach_length, "a finite number >= 0")
+        if not np.isfinite(self.lane_offset):
+            raise InputError("lane_offset", self.lane_offset, "a finite number [m]")
+        wx = np.asarray(self.wheel_x, dtype=float)
+        wy = np.asarray(self.wheel_y, dtype=float)
+        object.__setattr__(self, "wheel_x", wx)
+        object.__setattr__(self, "wheel_y", wy)
+        length = float(wx.max() - wx.min())
+        if self.deck_length < length:
+            raise InputError("bridge.deck_length", self.deck_length,
+                             f"the deck must be at least as long as the vehicle ({length:.3g} m)")
+        entry = self.entry_station
+        if entry is not None and not (0.0 <= entry < self.deck_length):
+            raise InputError("entry_station", entry,
+                             f"a station on the deck, 0 <= s < {self.deck_length:.6g} m")
+
+    @property
+    def sign(self) -> float:
+        """+1 travelling towards increasing station, -1 in reverse."""
+        return 1.0 if self.direction == "forward" else -1.0
+
+    @property
+    def entry(self) -> float:
+        """Entry station [m]."""
+        if self.entry_station is not None:
+            return float(self.entry_station)
+        return 0.0 if self.direction == "forward" else float(self.deck_length)
+
+    @cached_property
+    def t(self) -> np.ndarray:
+        """Time [s], shape (n_t,)."""
+        far = self.deck_length if self.direction == "forward" else 0.0
+        s0 = self.entry - self.sign * (self.approach_length + self.wheel_x.max())
+        # The rear axle (min x) leaves the far end.
+        distance = self.sign * (far - s0) - self.wheel_x.min()
+        n_t = int(np.ceil(distance / (self.speed * self.dt) - 1e-9)) + 1
+        return np.arange(n_t) * self.dt
+
+    @cached_property
+    def cm_station(self) -> np.ndarray:
+        """Station of the CM [m], shape (n_t,)."""
+        s0 = self.entry - self.sign * (self.approach_length + self.wheel_x.max())
+        return s0 + self.sign * self.speed * self.t
+
+    @cached_property
+    def wheel_stations(self) -> np.ndarray:
+        """Station of each wheel [m], shape (n_wheels, n_t)."""
+        return self.cm_station[None, :] + self.sign * self.wheel_x[:, None]
+
+    @property
+    def wheel_lateral(self) -> np.ndarray:
+        """Lateral offset of each wheel from the deck axis, deck e_y [m], shape (n_wheels,)."""
+        return self.lane_offset + self.sign * self.wheel_y
+
+    def on_deck(self, stations: np.ndarray) -> np.ndarray:
+        """True where a station lies on the deck (0 <= s <= deck_length)."""
+        return (stations >= 0.0) & (stations <= self.deck_length)
+
+    @cached_property
+    def wheels_on_deck(self) -> np.ndarray:
+        """Which wheels are on the deck, bool (n_wheels, n_t)."""
+        return self.on_deck(self.wheel_stations)
+
+    @cached_property
+    def cm_on_deck(self) -> np.ndarray:
+        """Whether the CM is over the deck, bool (n_t,)."""
+        return self.on_deck(self.cm_station)
+
+    @property
+    def n_t(self) -> int:
+        """Number of time points."""
+        return self.t.size

@@ -1,0 +1,219 @@
+"""The figures of a run, as a bridge engineer draws them (PNG via matplotlib's Agg canvas).
+
+- ``deck_plan``: the deck axis in plan with supports, joints and the vehicle path;
+- ``roughness``: the road profile under the left and right wheel tracks;
+- ``contact_forces_<v>kmh``: tyre forces per wheel, 1st (rigid-deck) iteration;
+- ``applied_forces_<v>kmh``: F_z, F_y, M_x, M_y applied to the deck, 1st vs last
+  iteration (the paper's Figs. 10-12);
+- ``spectrum_<v>kmh``: |FFT| of F_z for every iteration (Figs. 13-15);
+- ``displacement_<v>kmh`` and ``moment_<v>kmh``: vertical displacement and
+  bending moment histories at the recorded stations (midspans by default),
+  1st vs last iteration (Figs. 16-17).
+
+Figures are built on :class:`matplotlib.figure.Figure` directly (no pyplot
+state), and matplotlib is imported only when a figure is drawn.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+
+import numpy as np
+
+_TRACKS = ("left track", "right track")
+
+
+def _figure(nrows: int = 1, ncols: int = 1, *, size=(9.0, 5.0), sharex: bool = True):
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=size, layout="constrained")
+    axes = fig.subplots(nrows, ncols, sharex=sharex, squeeze=False)
+    return fig, axes
+
+
+def _tag(speed_kmh: float) -> str:
+    return f"{speed_kmh:g}kmh".replace(".", "p")
+
+
+def support_labels(n_spans: int) -> list[str]:
+    """Names of the supports from abutment E1 through piers P1... to abutment E2."""
+    return ["E1", *(f"P{k}" for k in range(1, n_spans)), "E2"]
+
+
+def deck_plan(bridge, lane_offset: float = 0.0, direction: str = "forward"):
+    """Plan view of the deck axis, its supports and joints, and the vehicle path [m]."""
+    fig, ax = _figure(size=(8.0, 7.0))
+    ax = ax[0, 0]
+    s = np.linspace(0.0, bridge.deck_length, 600)
+    pts = [bridge.deck_point(x) for x in s]
+    xy = np.array([p.position[:2] for p in pts])
+    lat = np.array([p.lateral[:2] for p in pts])
+    ax.plot(xy[:, 0], xy[:, 1], "k-", lw=2.0, label="deck axis")
+    path = xy + lane_offset * lat
+    ax.plot(path[:, 0], path[:, 1], "C3--", lw=1.2, label=f"vehicle path (offset {lane_offset:g} m)")
+    k, step = len(path) // 2, (10 if direction == "forward" else -10)
+    ax.annotate("", xy=path[k + step], xytext=path[k - step],
+                arrowprops={"arrowstyle": "->", "color": "C3", "lw": 1.5})
+    supports = getattr(bridge, "supports", ())
+    if supports:
+        names, bounds = [sp.name for sp in supports], [sp.station for sp in supports]
+    else:
+        bounds = [bridge.spans[0][0], *(b for _, b in bridge.spans)]
+        names = support_labels(len(bridge.spans))
+    for name, sb in zip(names, bounds, strict=True):
+        p = bridge.deck_point(min(max(sb, 0.0), bridge.deck_length)).position
+        ax.plot(p[0], p[1], "^", color="C0", ms=9)
+        ax.annotate(name, p[:2], textcoords="offset points", xytext=(6, 6), color="C0")
+    for sj in getattr(bridge, "joints", ()):
+        p = bridge.deck_point(sj).position
+        ax.plot(p[0], p[1], "s", mfc="none", mec="C2", ms=12, label="expansion joint")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("X [m]")
+    ax.set_ylabel("Y [m]")
+    n = len(bridge.spans)
+    ax.set_title(f"Deck plan: {n} span{'s' if n > 1 else ''}, deck length {bridge.deck_length:.1f} m")
+    handles, labels = ax.get_legend_handles_labels()
+    unique = dict(zip(labels, handles, strict=True))
+    ax.legend(unique.values(), unique.keys(), loc="best")
+    ax.grid(True, alpha=0.3)
+    return fig
+
+
+def roughness(profile, deck_length: float | None = None):
+    """Road elevation [mm] under each wheel track along the road [m]."""
+    fig, ax = _figure(size=(10.0, 4.0))
+    ax = ax[0, 0]
+    for k in range(profile.elevation.shape[0]):
+        label = _TRACKS[k] if k < 2 else f"track {k}"
+        ax.plot(profile.x, 1e3 * profile.elevation[k], lw=0.7, label=label)
+    if deck_length is not None:
+        for sb in (0.0, deck_length):
+            ax.axvline(sb, color="k", ls=":", lw=1.0)
+        ax.axvspan(0.0, deck_length, color="0.9", zorder=-1, label="deck")
+    ax.set_xlabel("station [m]")
+    ax.set_ylabel("road elevation [mm]")
+    ax.set_title("Road roughness profile")
+    ax.legend(loc="upper right")
+    ax.grid(True, alpha=0.3)
+    return fig
+
+
+def contact_forces(run, n_left: int | None = None):
+    """Tyre contact forces [kN] per wheel in the 1st (rigid-deck) iteration."""
+    forces = run.iterations[0].contact_forces
+    n_w = forces.shape[0]
+    n_left = n_w // 2 if n_left is None else n_left
+    n_rows = max(n_left, n_w - n_left, 1)
+    fig, axes = _figure(n_rows, 2, size=(10.0, 1.8 + 1.6 * n_rows))
+    for i in range(n_w):
+        side, row = (0, i) if i < n_left else (1, i - n_left)
+        ax = axes[row, side]
+        ax.plot(run.t, forces[i], lw=0.7, color="C0" if side == 0 else "C1")
+        ax.set_ylabel(f"wheel {i + 1} [kN]")
+        ax.grid(True, alpha=0.3)
+    axes[0, 0].set_title("left wheels (front to back)")
+    axes[0, 1].set_title("right wheels (front to back)")
+    for ax in axes[-1]:
+        ax.set_xlabel("t [s]")
+    fig.suptitle(f"Contact forces, 1st iteration (rigid deck), v = {run.speed_kmh:g} km/h")
+    return fig
+
+
+#: Deck-frame components drawn in the iteration comparison: (row in deck_forces, label, unit).
+_APPLIED = ((2, "F_z", "kN"), (1, "F_y", "kN"), (3, "M_x", "kN·m"), (4, "M_y", "kN·m"))
+
+
+def applied_forces(run):
+    """F_z, F_y, M_x, M_y applied to the deck, 1st vs last iteration (paper's Figs. 10-12)."""
+    first, last = run.iterations[0], run.iterations[-1]
+    fig, axes = _figure(len(_APPLIED), 1, size=(10.0, 9.0))
+    for ax, (row, name, unit) in zip(axes[:, 0], _APPLIED, strict=True):
+        ax.plot(run.t, first.deck_forces[row], lw=0.8, label="1st iteration (rigid deck)")
+        if len(run.iterations) > 1:
+            ax.plot(run.t, last.deck_forces[row], lw=0.8, ls="--",
+                    label=f"{last.index}{_ordinal(last.index)} iteration")
+        ax.set_ylabel(f"{name} [{unit}]")
+        ax.grid(True, alpha=0.3)
+    axes[0, 0].legend(loc="best")
+    axes[-1, 0].set_xlabel("t [s]")
+    fig.suptitle(f"Forces applied to the bridge, v = {run.speed_kmh:g} km/h")
+    return fig
+
+
+def _ordinal(n: int) -> str:
+    return {1: "st", 2: "nd", 3: "rd"}.get(n if n < 20 else n % 10, "th")
+
+
+def spectrum(run, f_max: float = 15.0):
+    """|FFT| of F_z [kN] for every iteration (paper's Figs. 13-15)."""
+    fig, ax = _figure(size=(9.0, 4.5))
+    ax = ax[0, 0]
+    for it in run.iterations:
+        f, a = it.spectrum_frequency_hz, it.spectrum_amplitude
+        keep = f <= f_max
+        label = f"{it.index}{_ordinal(it.index)} iteration"
+        ax.plot(f[keep], a[keep], lw=0.9, label=label)
+        if a.size:
+            k = int(np.argmax(a))
+            ax.annotate(f"{f[k]:.2f} Hz", (f[k], a[k]), textcoords="offset points",
+                        xytext=(5, -5 - 10 * (it.index - 1)), fontsize=8)
+    ax.set_xlabel("frequency [Hz]")
+    ax.set_ylabel("|FFT(F_z)| [kN]")
+    ax.set_title(f"Fourier analysis of the bounce force F_z, v = {run.speed_kmh:g} km/h")
+    ax.legend(loc="upper right")
+    ax.grid(True, alpha=0.3)
+    return fig
+
+
+def _span_names(bridge, stations) -> list[str]:
+    out = []
+    for s in stations:
+        if bridge is not None:
+            out.append(f"span {bridge.span_of(float(s)) + 1}, s = {s:.1f} m")
+        else:
+            out.append(f"s = {s:.1f} m")
+    return out
+
+
+def station_histories(run, quantity: str, bridge=None):
+    """Vertical displacement [cm] or bending moment [kN·m] at each recorded station, 1st vs last."""
+    first, last = run.iterations[0], run.iterations[-1]
+    stations = first.histories.stations
+    if quantity == "displacement":
+        get, scale, ylabel = (lambda it: it.histories.vertical_displacement), 100.0, "u_z [cm]"
+        title = "Vertical displacement"
+    else:
+        get, scale, ylabel = (lambda it: it.histories.moment_vertical), 1.0, "M [kN·m]"
+        title = "Vertical bending moment (sagging +)"
+    n = max(len(stations), 1)
+    fig, axes = _figure(n, 1, size=(10.0, 1.5 + 1.8 * n))
+    for k, (ax, name) in enumerate(zip(axes[:, 0], _span_names(bridge, stations), strict=True)):
+        ax.plot(run.t, scale * get(first)[k], lw=0.8, label="1st iteration")
+        if len(run.iterations) > 1:
+            ax.plot(run.t, scale * get(last)[k], lw=0.8, ls="--",
+                    label=f"{last.index}{_ordinal(last.index)} iteration")
+        ax.set_ylabel(ylabel)
+        ax.set_title(name, fontsize=9, loc="left")
+        ax.grid(True, alpha=0.3)
+    axes[0, 0].legend(loc="upper right")
+    axes[-1, 0].set_xlabel("t [s]")
+    fig.suptitle(f"{title}, v = {run.speed_kmh:g} km/h")
+    return fig
+
+
+def draw_all(result) -> Iterator[tuple[str, object]]:
+    """Every figure of a run as ``(name, Figure)``, drawn one at a time."""
+    bridge = getattr(result, "bridge", None)
+    profile = getattr(result, "profile", None)
+    a = result.scenario.analysis
+    if bridge is not None:
+        yield "deck_plan", deck_plan(bridge, a.lane_offset, a.direction)
+    if profile is not None:
+        yield "roughness", roughness(profile, None if bridge is None else bridge.deck_length)
+    for run in result.runs:
+        tag = _tag(run.speed_kmh)
+        yield f"contact_forces_{tag}", contact_forces(run)
+        yield f"applied_forces_{tag}", applied_forces(run)
+        yield f"spectrum_{tag}", spectrum(run)
+        yield f"displacement_{tag}", station_histories(run, "displacement", bridge)
+        yield f"moment_{tag}", station_histories(run, "moment", bridge)

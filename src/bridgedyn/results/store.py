@@ -1,0 +1,173 @@
+"""Writing a run's files atomically: all or nothing, never a half-written file.
+
+Every file of a run is first written to a temporary file in the target
+folder; only when all of them are complete are they moved into place with
+:func:`os.replace` (atomic on one file system). An exception or a
+KeyboardInterrupt before that point removes the temporary files and leaves
+whatever was in the folder before untouched.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import json
+import os
+import platform
+import sys
+import tempfile
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Any
+
+#: Names of the files a run writes in its output folder.
+RESULTS_FILE = "results.nc"
+SUMMARY_FILE = "summary.json"
+SCENARIO_FILE = "scenario.toml"
+PROVENANCE_FILE = "provenance.json"
+FIGURES_DIR = "figures"
+
+
+class AtomicFiles:
+    """Stage files in one folder and move them all into place at the end.
+
+    Use as a context manager; :meth:`path` returns a temporary path to write
+    the named file to. On a clean exit each temporary file replaces its target;
+    on any exception (KeyboardInterrupt included) they are all removed.
+
+    Parameters
+    ----------
+    folder : str or Path
+        Target folder, created if missing.
+    """
+
+    def __init__(self, folder: str | Path) -> None:
+        self.folder = Path(folder)
+        self._staged: dict[Path, Path] = {}
+
+    def path(self, name: str | Path) -> Path:
+        """A fresh temporary path (same folder as the target, same suffix) for ``name``."""
+        target = self.folder / name
+        target.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=f".tmp{target.suffix}",
+                                   dir=target.parent)
+        os.close(fd)
+        old = self._staged.pop(target, None)
+        if old is not None:
+            old.unlink(missing_ok=True)
+        self._staged[target] = Path(tmp)
+        return Path(tmp)
+
+    def write_text(self, name: str | Path, text: str) -> None:
+        """Stage a text file (UTF-8)."""
+        self.path(name).write_text(text, encoding="utf-8")
+
+    def write_json(self, name: str | Path, data: Any) -> None:
+        """Stage a JSON file (strict JSON: NaN is not allowed, write None instead)."""
+        self.write_text(name, json.dumps(data, indent=2, allow_nan=False) + "\n")
+
+    def write_with(self, name: str | Path, writer: Callable[[Path], None]) -> None:
+        """Stage a file written by ``writer(tmp_path)``."""
+        writer(self.path(name))
+
+    def __enter__(self) -> AtomicFiles:
+        self.folder.mkdir(parents=True, exist_ok=True)
+        return self
+
+    def __exit__(self, exc_type, exc, tb) -> None:
+        if exc_type is None:
+            for target, tmp in self._staged.items():
+                os.replace(tmp, target)
+        else:
+            self.discard()
+        self._staged.clear()
+
+    def discard(self) -> None:
+        """Remove every staged temporary file."""
+        for tmp in self._staged.values():
+            tmp.unlink(missing_ok=True)
+
+    @property
+    def targets(self) -> tuple[Path, ...]:
+        """The files that will be written."""
+        return tuple(self._staged)
+
+
+@contextmanager
+def atomic_path(target: str | Path) -> Iterator[Path]:
+    """Context giving a temporary path that replaces ``target`` on a clean exit."""
+    target = Path(target)
+    with AtomicFiles(target.parent) as files:
+        yield files.path(target.name)
+
+
+def provenance(*, seed: int, version: str, scenario_hash: str | None = None,
+               command: list[str] | None = None) -> dict[str, Any]:
+    """Where a result came from: seed, package and library versions, time, command line."""
+    import numpy
+    import scipy
+    import xarray
+
+    return {
+        "seed": int(seed),
+        "bridgedyn_version": version,
+        "scenario_hash": scenario_hash,
+        "python": platform.python_version(),
+        "numpy": numpy.__version__,
+        "scipy": scipy.__version__,
+        "xarray": xarray.__version__,
+        "platform": platform.platform(),
+        "time_utc": _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"),
+        "command": list(sys.argv) if command is None else list(command),
+    }
+
+
+def write_run(result, out_dir: str | Path, *, figures: bool = True,
+              command: list[str] | None = None) -> tuple[Path, ...]:
+    """Write a run's files into ``out_dir``, all or nothing.
+
+    Files: ``results.nc`` (netCDF via xarray/h5netcdf), ``summary.json``,
+    ``scenario.toml`` (the scenario as read), ``provenance.json`` and, unless
+    ``figures`` is False, ``figures/*.png``.
+
+    Parameters
+    ----------
+    result : bridgedyn.run.RunResult
+        The run.
+    out_dir : str or Path
+        Output folder, created if missing.
+    figures : bool
+        Draw the PNG figures too.
+    command : list of str, optional
+        Command line to record (default ``sys.argv``).
+
+    Returns
+    -------
+    tuple of Path
+        The files written.
+    """
+    from bridgedyn.results.dataset import to_dataset, write_netcdf
+    from bridgedyn.results.summary import summary
+
+    ds = to_dataset(result)
+    summ = summary(result)
+    prov = provenance(seed=result.seed, version=result.version,
+                      scenario_hash=summ["scenario"]["hash"], command=command)
+    with AtomicFiles(out_dir) as files:
+        files.write_with(RESULTS_FILE, lambda p: write_netcdf(ds, p))
+        files.write_json(SUMMARY_FILE, summ)
+        files.write_text(SCENARIO_FILE, result.scenario.toml())
+        files.write_json(PROVENANCE_FILE, prov)
+        if figures:
+            from bridgedyn.results.figures import draw_all
+
+            for name, fig in draw_all(result):
+                files.write_with(Path(FIGURES_DIR) / f"{name}.png",
+                                 lambda p, fig=fig: _save_png(fig, p))
+        written = files.targets
+    return written
+
+
+def _save_png(fig, path: Path) -> None:
+    # The figures are plain matplotlib Figures (no pyplot), so nothing to close.
+    fig.savefig(path, format="png", dpi=110)

@@ -1,0 +1,145 @@
+"""The ``summary.json`` of a run: the numbers an engineer reads first, as plain JSON.
+
+Schema (every key always present; NaN and missing values are ``null``)::
+
+    {
+      "schema": "bridgedyn.summary/1",
+      "scenario": {"name", "hash", "seed"},
+      "bridgedyn_version": str,
+      "trusted": bool,              # every speed converged and no warning
+      "warnings": [str],            # all runs' warnings, prefixed by the speed
+      "bridge_modes": [{"mode", "frequency_hz", "type"}],
+      "vehicle_modes": [{"mode", "frequency_hz", "label"}],
+      "runs": [{
+        "speed_kmh", "speed_m_per_s", "dt_s", "method", "converged",
+        "n_iterations", "warnings": [str],
+        "deviation_first_to_last_percent",
+        "iterations": [{
+          "index", "deviation_percent",          # null for the first
+          "spectrum_peak_hz", "warnings": [str],
+          "spans": [{"span", "max_displacement_m", "max_positive_moment_kNm",
+                     "min_moment_kNm", "max_torsion_kNm"}]}],
+        "spans": [{"span", "crawl_max_displacement_m", "crawl_max_positive_moment_kNm",
+                   "daf_displacement", "daf_moment"}]}]
+    }
+
+Spans are numbered from 1 at abutment E1; displacements are downward
+positive [m], moments sagging positive [kN·m].
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+SCHEMA = "bridgedyn.summary/1"
+
+
+def _num(x) -> float | None:
+    if x is None:
+        return None
+    x = float(x)
+    return x if math.isfinite(x) else None
+
+
+def deviation_between(run, a: int, b: int) -> float:
+    """Eq. 10 of iteration ``b`` against iteration ``a`` (1-based) from the stored F_z spectra [%].
+
+    For consecutive iterations this is the deviation the iteration itself
+    recorded (returned as is, so the two always agree); otherwise eq. 10 over
+    all frequencies above 0 Hz of the stored spectra.
+    """
+    from bridgedyn.coupling.deviation import srss_deviation
+
+    its = run.iterations
+    if b == a + 1 and its[b - 1].deviation_percent is not None:
+        return float(its[b - 1].deviation_percent)
+    new, old = its[b - 1], its[a - 1]
+    return srss_deviation(new.spectrum_amplitude, old.spectrum_amplitude, old.spectrum_frequency_hz)
+
+
+def _spectrum_peak(it) -> float | None:
+    amp = np.asarray(it.spectrum_amplitude)
+    if amp.size == 0:
+        return None
+    return _num(np.asarray(it.spectrum_frequency_hz)[int(np.argmax(amp))])
+
+
+def _iteration(it) -> dict[str, Any]:
+    spans = [
+        {"span": k + 1,
+         "max_displacement_m": _num(it.span_max_displacement[k]),
+         "max_positive_moment_kNm": _num(it.span_max_positive_moment[k]),
+         "min_moment_kNm": _num(it.span_min_moment[k]),
+         "max_torsion_kNm": _num(it.span_max_torsion[k])}
+        for k in range(len(it.span_max_displacement))
+    ]
+    return {"index": int(it.index), "deviation_percent": _num(it.deviation_percent),
+            "spectrum_peak_hz": _spectrum_peak(it), "warnings": list(it.bridge_warnings),
+            "spans": spans}
+
+
+def _run(run) -> dict[str, Any]:
+    n_it = len(run.iterations)
+    spans = [
+        {"span": k + 1,
+         "crawl_max_displacement_m": _num(run.crawl_span_max_displacement[k]),
+         "crawl_max_positive_moment_kNm": _num(run.crawl_span_max_positive_moment[k]),
+         "daf_displacement": _num(run.daf_displacement[k]),
+         "daf_moment": _num(run.daf_moment[k])}
+        for k in range(len(run.daf_displacement))
+    ]
+    return {
+        "speed_kmh": float(run.speed_kmh),
+        "speed_m_per_s": float(run.speed),
+        "dt_s": float(run.dt),
+        "method": str(run.method),
+        "converged": bool(run.converged),
+        "n_iterations": n_it,
+        "warnings": list(run.warnings),
+        "deviation_first_to_last_percent": (_num(deviation_between(run, 1, n_it))
+                                            if n_it > 1 else None),
+        "iterations": [_iteration(it) for it in run.iterations],
+        "spans": spans,
+    }
+
+
+def all_warnings(result) -> list[str]:
+    """Every run's and iteration's warnings (each once, prefixed by the speed), then the run's."""
+    out: list[str] = []
+    for r in result.runs:
+        own = [*r.warnings, *(w for it in r.iterations for w in it.bridge_warnings)]
+        out += [f"{r.speed_kmh:g} km/h: {w}" for w in dict.fromkeys(own)]
+    out += list(getattr(result, "warnings", ()))
+    return out
+
+
+def is_trusted(result) -> bool:
+    """True when every speed converged and nothing warns against trusting the numbers."""
+    return all(r.converged for r in result.runs) and not all_warnings(result)
+
+
+def summary(result) -> dict[str, Any]:
+    """The ``summary.json`` content of a run (see the module docstring for the schema)."""
+    from bridgedyn.inputs.scenario import scenario_hash
+
+    bm, vm = result.bridge_modes, result.vehicle_modes
+    bridge_modes = [] if bm is None else [
+        {"mode": k + 1, "frequency_hz": _num(f), "type": str(t)}
+        for k, (f, t) in enumerate(zip(bm.frequencies_hz, bm.types, strict=True))]
+    vehicle_modes = [] if vm is None else [
+        {"mode": k + 1, "frequency_hz": _num(f), "label": str(lab)}
+        for k, (f, lab) in enumerate(zip(vm.frequencies_hz, vm.labels, strict=True))]
+    return {
+        "schema": SCHEMA,
+        "scenario": {"name": result.scenario.name, "hash": scenario_hash(result.scenario),
+                     "seed": int(result.seed)},
+        "bridgedyn_version": str(result.version),
+        "trusted": is_trusted(result),
+        "warnings": all_warnings(result),
+        "bridge_modes": bridge_modes,
+        "vehicle_modes": vehicle_modes,
+        "runs": [_run(r) for r in result.runs],
+    }

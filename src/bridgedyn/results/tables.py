@@ -1,0 +1,219 @@
+"""The paper's Tables 3, 4 and 5, stored once as data, and ours beside them.
+
+Source of every reference value: E. P. Schmidt and C. E. N. Mazzilli (2017),
+"The influence of deck flexibility on the dynamic response of road bridges",
+Revista IBRACON de Estruturas e Materiais (the Anhanguera complex, branch 900
+bridge under a 3C truck). Table 3: natural frequencies of the bridge and the
+vehicle. Table 4: eq. 10 deviation between iterations. Table 5: maximum
+displacement [cm] and maximum positive bending moment [kN·m] of the four
+curved spans, 1st (rigid deck) and 3rd iteration.
+
+A :class:`ComparisonTable` is plain text cells; :meth:`ComparisonTable.to_rich`
+and :meth:`ComparisonTable.to_text` render it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+PAPER_SOURCE = ("Schmidt & Mazzilli (2017), The influence of deck flexibility on the dynamic "
+                "response of road bridges, Rev. IBRACON Estrut. Mater.")
+
+#: Table 3, bridge: (mode, frequency [Hz], mode type as printed in the paper).
+PAPER_BRIDGE_MODES: tuple[tuple[int, float, str], ...] = (
+    (1, 0.47, "vertical bending"),
+    (2, 0.59, "torsion with longitudinal displacement"),
+    (3, 0.62, "lateral bending of the straight span"),
+    (4, 0.69, "vertical bending"),
+    (5, 0.89, "lateral bending with torsion"),
+    (6, 0.92, "lateral bending with torsion"),
+)
+
+#: Table 3, vehicle (3C truck, 9 DOF): (mode, frequency [Hz], mode as printed in the paper).
+PAPER_VEHICLE_MODES: tuple[tuple[int, float, str], ...] = (
+    (1, 1.68, "bounce of the suspended mass"),
+    (2, 2.15, "roll of the suspended mass"),
+    (3, 2.23, "pitch of the suspended mass"),
+    (4, 10.06, "roll of the non-suspended mass"),
+    (5, 10.14, "pitch of the non-suspended mass"),
+    (6, 10.40, "roll of the non-suspended mass"),
+)
+
+#: Table 4: speed [km/h] -> {(iteration a, iteration b): eq. 10 deviation of b against a [%]}.
+PAPER_DEVIATIONS: dict[float, dict[tuple[int, int], float]] = {
+    80.0: {(1, 2): -3.60, (2, 3): -0.10, (1, 3): -3.70},
+    60.0: {(1, 2): 0.34, (2, 3): -0.20, (1, 3): 0.14},
+    40.0: {(1, 2): 8.5, (2, 3): -0.03, (1, 3): 8.47},
+}
+
+#: Table 5: speed [km/h] -> iteration (1 or 3) -> per curved span
+#: (maximum displacement [cm], maximum positive bending moment [kN·m]).
+PAPER_SPAN_MAXIMA: dict[float, dict[int, tuple[tuple[float, float], ...]]] = {
+    40.0: {1: ((1.01, 4429.65), (1.32, 4459.04), (1.36, 4574.83), (0.98, 4760.27)),
+           3: ((1.02, 4609.40), (1.32, 4565.55), (1.36, 4781.33), (0.98, 4776.20))},
+    60.0: {1: ((0.99, 4428.30), (1.30, 4361.08), (1.35, 4660.32), (0.96, 4693.66)),
+           3: ((0.99, 4589.45), (1.30, 4478.83), (1.35, 4656.25), (0.96, 4694.49))},
+    80.0: {1: ((1.01, 4720.57), (1.33, 4681.77), (1.34, 4758.53), (0.94, 4676.79)),
+           3: ((1.01, 4691.20), (1.33, 4545.50), (1.34, 4673.27), (0.94, 4673.47))},
+}
+
+#: The paper's last iteration (Table 5 reports the 3rd).
+PAPER_LAST_ITERATION = 3
+
+_DASH = "—"
+
+
+@dataclass(frozen=True)
+class ComparisonTable:
+    """A table of text cells with a title and a footnote."""
+
+    title: str
+    columns: tuple[str, ...]
+    rows: tuple[tuple[str, ...], ...]
+    note: str = ""
+
+    def to_rich(self):
+        """A :class:`rich.table.Table` of the cells."""
+        from rich.table import Table
+
+        table = Table(title=self.title, caption=self.note or None, caption_justify="left")
+        for i, col in enumerate(self.columns):
+            table.add_column(col, justify="left" if i == 0 else "right")
+        for row in self.rows:
+            table.add_row(*row)
+        return table
+
+    def to_text(self) -> str:
+        """The table as aligned plain text."""
+        cells = [self.columns, *self.rows]
+        widths = [max(len(r[i]) for r in cells) for i in range(len(self.columns))]
+        lines = [self.title]
+        for k, row in enumerate(cells):
+            lines.append("  ".join(c.rjust(w) if i else c.ljust(w)
+                                   for i, (c, w) in enumerate(zip(row, widths, strict=True))))
+            if k == 0:
+                lines.append("  ".join("-" * w for w in widths))
+        if self.note:
+            lines.append(self.note)
+        return "\n".join(lines)
+
+
+def _f(value: float | None, digits: int) -> str:
+    if value is None or not np.isfinite(value):
+        return _DASH
+    return f"{value:.{digits}f}"
+
+
+def _paper_speed(speed_kmh: float) -> float | None:
+    for v in PAPER_DEVIATIONS:
+        if abs(v - speed_kmh) < 1e-9:
+            return v
+    return None
+
+
+def table3(bridge_frequencies_hz: Sequence[float], bridge_types: Sequence[str],
+           vehicle_frequencies_hz: Sequence[float], vehicle_labels: Sequence[str], *,
+           reference: bool = True, n: int = 6) -> ComparisonTable:
+    """Table 3: natural frequencies [Hz] of the bridge and the vehicle, ours and the paper's."""
+    rows = []
+    for k in range(n):
+        bf = bridge_frequencies_hz[k] if k < len(bridge_frequencies_hz) else None
+        bt = bridge_types[k] if k < len(bridge_types) else ""
+        vf = vehicle_frequencies_hz[k] if k < len(vehicle_frequencies_hz) else None
+        vl = vehicle_labels[k] if k < len(vehicle_labels) else ""
+        row = [str(k + 1), _f(bf, 2), bt]
+        if reference:
+            row += [_f(PAPER_BRIDGE_MODES[k][1], 2), PAPER_BRIDGE_MODES[k][2]] if k < 6 else [_DASH] * 2
+        row += [_f(vf, 2), vl]
+        if reference:
+            row += [_f(PAPER_VEHICLE_MODES[k][1], 2), PAPER_VEHICLE_MODES[k][2]] if k < 6 else [_DASH] * 2
+        rows.append(tuple(row))
+    cols = ["Mode", "Bridge [Hz]", "Bridge mode"]
+    if reference:
+        cols += ["Paper [Hz]", "Paper mode"]
+    cols += ["Vehicle [Hz]", "Vehicle mode"]
+    if reference:
+        cols += ["Paper [Hz]", "Paper mode"]
+    return ComparisonTable("Table 3: natural frequencies", tuple(cols), tuple(rows),
+                           f"Paper: {PAPER_SOURCE}, Table 3." if reference else "")
+
+
+def iteration_pairs(n_iterations: int) -> list[tuple[int, int]]:
+    """Consecutive pairs (1, 2), (2, 3), ... and, with three or more iterations, (1, last)."""
+    pairs = [(i, i + 1) for i in range(1, n_iterations)]
+    if n_iterations >= 3:
+        pairs.append((1, n_iterations))
+    return pairs
+
+
+def table4(runs, deviation_between, *, reference: bool = True) -> ComparisonTable:
+    """Table 4: eq. 10 deviation [%] for each iteration pair and speed, ours and the paper's.
+
+    Parameters
+    ----------
+    runs : sequence of SpeedRun
+    deviation_between : callable
+        ``deviation_between(run, a, b) -> float`` [%]: eq. 10 of iteration b
+        against iteration a (1-based).
+    reference : bool
+        Add the paper's column.
+    """
+    rows = []
+    for run in runs:
+        n_it = len(run.iterations)
+        paper = PAPER_DEVIATIONS.get(_paper_speed(run.speed_kmh), {}) if reference else {}
+        pairs = iteration_pairs(n_it)
+        if reference:
+            pairs += [p for p in paper if p not in pairs]
+        for a, b in pairs or [(1, 1)]:
+            ours = deviation_between(run, a, b) if a != b and b <= n_it else None
+            row = [f"{run.speed_kmh:g}", f"{a}-{b}" if a != b else "1 (only)", _f(ours, 2)]
+            if reference:
+                row.append(_f(paper.get((a, b)), 2))
+            rows.append(tuple(row))
+    cols = ["Speed [km/h]", "Iterations", "Deviation [%]"]
+    if reference:
+        cols.append("Paper [%]")
+    note = "Deviation of eq. 10: SRSS of |FFT(F_z)| of the later iteration over the earlier, minus 1."
+    if reference:
+        note += f" Paper: {PAPER_SOURCE}, Table 4."
+    return ComparisonTable("Table 4: deviation between iterations", tuple(cols), tuple(rows), note)
+
+
+def table5(runs, *, reference: bool = True) -> ComparisonTable:
+    """Table 5: per span the maximum displacement [cm] and positive moment [kN·m], 1st and last."""
+    rows = []
+    for run in runs:
+        first, last = run.iterations[0], run.iterations[-1]
+        paper = PAPER_SPAN_MAXIMA.get(_paper_speed(run.speed_kmh)) if reference else None
+        for k in range(len(first.span_max_displacement)):
+            row = [f"{run.speed_kmh:g}", str(k + 1)]
+            for it, paper_it in ((first, 1), (last, PAPER_LAST_ITERATION)):
+                u = 100.0 * float(it.span_max_displacement[k])
+                m = float(it.span_max_positive_moment[k])
+                ref = paper[paper_it][k] if paper is not None and k < len(paper[paper_it]) else None
+                row.append(_f(u, 2))
+                if reference:
+                    row.append(_f(ref[0] if ref else None, 2))
+                row.append(_f(m, 0))
+                if reference:
+                    row.append(_f(ref[1] if ref else None, 0))
+            rows.append(tuple(row))
+    n_last = "last"
+    cols = ["Speed [km/h]", "Span"]
+    for label in ("1st", n_last):
+        cols.append(f"u {label} [cm]")
+        if reference:
+            cols.append("paper")
+        cols.append(f"M+ {label} [kN·m]")
+        if reference:
+            cols.append("paper")
+    note = ("Maximum downward displacement and maximum positive (sagging) moment in each span; "
+            "1st = rigid-deck iteration, last = converged iteration.")
+    if reference:
+        note += (f" Paper: {PAPER_SOURCE}, Table 5 (curved spans 1-4, "
+                 f"iterations 1 and {PAPER_LAST_ITERATION}).")
+    return ComparisonTable("Table 5: span maxima", tuple(cols), tuple(rows), note)

@@ -1,0 +1,193 @@
+"""Run a scenario end to end: build vehicle, road and bridge, and analyse every speed.
+
+This is the orchestration of the paper's flowchart (Schmidt & Mazzilli 2017,
+Fig. 9) for a whole scenario: the vehicle and bridge models and their modes
+(Table 3), one road profile drawn from the scenario seed and shared by every
+speed (so the speeds differ only in speed), then per speed the iterative method
+(or its first iteration only, ``method = "moving-force"``) from
+:mod:`bridgedyn.coupling`. No file is written here; see
+:func:`bridgedyn.results.store.write_run`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from bridgedyn import __version__
+from bridgedyn.errors import InputError
+from bridgedyn.inputs.scenario import Scenario
+from bridgedyn.units import kmh_to_ms
+
+#: Road beyond the vehicle's extreme wheels at both ends of the path [m], so that
+#: every wheel position of the run lies inside the synthesised profile.
+ROAD_MARGIN = 5.0
+
+
+@dataclass(frozen=True)
+class RunProgress:
+    """What :func:`run_scenario` reports to its ``progress`` callback.
+
+    Attributes
+    ----------
+    speed_kmh : float
+        Speed being analysed [km/h].
+    speed_index, n_speeds : int
+        0-based index of the speed and number of speeds.
+    iteration : int
+        1-based iteration just finished (0 before the first).
+    deviation_percent : float or None
+        Eq. 10 deviation of that iteration (None for the first).
+    stage : {"iteration", "done"}
+        An iteration finished, or the whole speed.
+    converged : bool
+        Meaningful with ``stage == "done"``.
+    """
+
+    speed_kmh: float
+    speed_index: int
+    n_speeds: int
+    iteration: int
+    deviation_percent: float | None
+    stage: str
+    converged: bool = False
+
+
+@dataclass(frozen=True)
+class RunResult:
+    """Everything a scenario run produced.
+
+    Attributes
+    ----------
+    scenario : Scenario
+        The scenario as run (speeds included).
+    runs : tuple of SpeedRun
+        One per speed, in the order of ``scenario.analysis.speeds_kmh``.
+    bridge_modes : BridgeModes or None
+        The bridge's lowest modes (Table 3); None without a bridge.
+    vehicle_modes : VehicleModes
+        The vehicle's modes (Table 3).
+    version : str
+        bridgedyn version.
+    seed : int
+        The scenario seed.
+    bridge : BridgeModel or None
+        The bridge model (for figures and post-processing).
+    profile : RoadProfile
+        The road profile used by every speed.
+    warnings : tuple of str
+        Warnings that concern the whole run rather than one speed.
+    """
+
+    scenario: Scenario
+    runs: tuple
+    bridge_modes: object
+    vehicle_modes: object
+    version: str
+    seed: int
+    bridge: object = None
+    profile: object = None
+    warnings: tuple[str, ...] = ()
+
+    @property
+    def converged(self) -> bool:
+        """True when every speed converged."""
+        return all(r.converged for r in self.runs)
+
+
+def road_extent(scenario: Scenario, deck_length: float, vehicle_length: float) -> tuple[float, float]:
+    """Stations [m] from which and to which the road profile must exist for every speed.
+
+    Covers the approach road before either deck end (the direction may be
+    reversed), an explicit entry station, and the vehicle's own length plus
+    :data:`ROAD_MARGIN` at both ends.
+    """
+    a = scenario.analysis
+    reach = a.approach_length + vehicle_length + ROAD_MARGIN
+    lo, hi = -reach, deck_length + reach
+    if a.entry_station is not None:
+        lo = min(lo, a.entry_station - reach)
+        hi = max(hi, a.entry_station + reach)
+    return lo, hi
+
+
+def run_scenario(scenario: Scenario, *, speeds_kmh: list[float] | None = None,
+                 progress: Callable[[RunProgress], None] | None = None) -> RunResult:
+    """Analyse a scenario at each of its speeds.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The validated scenario.
+    speeds_kmh : list of float, optional
+        Other speeds [km/h] than ``scenario.analysis.speeds_kmh``.
+    progress : callable, optional
+        Called with a :class:`RunProgress` after every iteration and speed.
+
+    Returns
+    -------
+    RunResult
+
+    Raises
+    ------
+    InputError
+        When the scenario cannot be run (no bridge, a lane outside the deck,
+        a bridge shorter than the vehicle, ...), naming the key path.
+    """
+    from bridgedyn.vehicle import vehicle_modes as compute_vehicle_modes
+
+    if speeds_kmh is not None:
+        scenario = scenario.with_speeds(speeds_kmh)
+    if scenario.bridge is None:
+        raise InputError("bridge", None, "a run needs a [bridge] table (the bridge to cross)")
+    a = scenario.analysis
+    vehicle = scenario.vehicle.build()
+    bridge = scenario.bridge.build()
+    _check_geometry(scenario, bridge, vehicle)
+    lo, hi = road_extent(scenario, bridge.deck_length, vehicle.length)
+    profile = scenario.road.build_profile(length=hi - lo, x_start=lo, rng=scenario.rng("road"))
+    n_table = max(6, min(a.n_modes, 12))
+    bridge_modes = bridge.modes(min(n_table, bridge.assembly.n_free - 1))
+    veh_modes = compute_vehicle_modes(vehicle)
+    options = a.to_options()
+
+    runs = []
+    n_speeds = len(a.speeds_kmh)
+    for k, v_kmh in enumerate(a.speeds_kmh):
+        report = None if progress is None else _reporter(progress, v_kmh, k, n_speeds)
+        run = _run_speed(bridge, vehicle, profile, v_kmh, a, options, report)
+        runs.append(run)
+        if progress is not None:
+            progress(RunProgress(v_kmh, k, n_speeds, len(run.iterations),
+                                 run.iterations[-1].deviation_percent, "done", run.converged))
+    return RunResult(scenario=scenario, runs=tuple(runs), bridge_modes=bridge_modes,
+                     vehicle_modes=veh_modes, version=__version__, seed=scenario.seed,
+                     bridge=bridge, profile=profile)
+
+
+def _reporter(progress, speed_kmh: float, k: int, n_speeds: int):
+    def report(iteration: int, deviation_percent: float | None = None, *_args, **_kw) -> None:
+        progress(RunProgress(speed_kmh, k, n_speeds, int(iteration), deviation_percent, "iteration"))
+
+    return report
+
+
+def _run_speed(bridge, vehicle, profile, speed_kmh: float, a, options, report):
+    from bridgedyn.coupling import iteration as coupling
+
+    kwargs = {"speed": kmh_to_ms(speed_kmh), **a.path_options(), "options": options}
+    if a.method == "moving-force":
+        return coupling.run_moving_force(bridge, vehicle, profile, **kwargs)
+    return coupling.run_iterative(bridge, vehicle, profile, progress=report, **kwargs)
+
+
+def _check_geometry(scenario: Scenario, bridge, vehicle) -> None:
+    a = scenario.analysis
+    if bridge.deck_length <= vehicle.length:
+        raise InputError("bridge", f"deck length {bridge.deck_length:g} m",
+                         f"must be longer than the vehicle ({vehicle.length:g} m)")
+    if a.history_stations is not None:
+        for i, s in enumerate(a.history_stations):
+            if not 0.0 <= s <= bridge.deck_length:
+                raise InputError(f"analysis.history_stations[{i}]", s,
+                                 f"must lie on the deck, 0 to {bridge.deck_length:g} m")

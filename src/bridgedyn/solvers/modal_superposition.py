@@ -1,0 +1,275 @@
+"""Modal superposition with a static correction for the truncated modes.
+
+The response of ``M a + C v + K u = f(t)`` is approximated by the retained
+mass-normalised modes ``Φ`` (n, m) plus the quasi-static response of the
+modes left out (the mode-acceleration or residual-flexibility correction):
+
+.. math:: u(t) \\approx \\Phi q(t) + R f(t), \\qquad
+          R = K^{-1} - \\Phi \\Omega^{-2} \\Phi^T
+
+Each modal equation ``q'' + 2 ζ ω q' + ω² q = φᵀ f`` is integrated
+**exactly for a load that varies linearly within each step** (the
+piecewise-linear "interpolation of excitation" recurrence, Chopra section
+5.2, obtained here from the matrix exponential of the augmented 4x4 system,
+so that any damping ratio and ω = 0 are handled alike). For a given load
+history all modes are integrated at once with ``scipy.signal.lfilter`` (the
+recurrence written as a second-order recursive filter); a callable load or
+an observer falls back to a step-by-step loop that gives the same numbers.
+
+``K`` is factorised once (sparse LU) for the residual flexibility; the
+correction is applied to displacements only (velocities and accelerations
+are those of the retained modes), which is the usual mode-acceleration
+practice: the truncated stiff modes respond quasi-statically.
+
+Units: t, kN·s/m, kN/m, kN; m, s. Arrays: rows are DOFs, columns time steps.
+
+References
+----------
+Chopra, A. K. Dynamics of Structures, 4th ed., sections 5.2 (exact
+recurrence for piecewise-linear excitation) and 12.12 (static correction).
+Cornwell, R. E., Craig, R. R., Johnson, C. P. (1983). On the application of
+the mode-acceleration method to structural engineering problems. Earthquake
+Eng. Struct. Dyn. 11, 679-688.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+import scipy.linalg as sla
+import scipy.signal as sig
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from bridgedyn.errors import InputError
+from bridgedyn.solvers.newmark import Load, Matrix, TimeHistory
+
+
+def _modal_damping(damping, omega: np.ndarray) -> np.ndarray:
+    """Modal damping ratios from ratios (float / array) or Rayleigh ``(a0, a1)`` (tuple)."""
+    if isinstance(damping, tuple):
+        if len(damping) != 2:
+            raise InputError("damping", damping, "a tuple must be the Rayleigh pair (a0, a1)")
+        a0, a1 = (float(x) for x in damping)
+        if not (a0 >= 0.0 and a1 >= 0.0):
+            raise InputError("damping", damping, "Rayleigh coefficients must be >= 0")
+        with np.errstate(divide="ignore"):
+            zeta = np.where(omega > 0.0, a0 / (2.0 * np.where(omega > 0, omega, 1.0))
+                            + a1 * omega / 2.0, 0.0)
+        return zeta
+    zeta = np.broadcast_to(np.asarray(damping, dtype=float), omega.shape).copy()
+    if not np.all((zeta >= 0.0) & np.isfinite(zeta)):
+        raise InputError("damping", damping, "modal damping ratios must be finite and >= 0")
+    return zeta
+
+
+def _transition(omega: np.ndarray, zeta: np.ndarray, h: float):
+    """Exact one-step coefficients ``x1 = P x0 + G0 p0 + G1 p1`` per mode.
+
+    x = (q, q'), p the modal load at the two ends of the step, linear in
+    between. Returns P (m, 2, 2), G0 (m, 2), G1 (m, 2).
+    """
+    m = omega.size
+    P = np.empty((m, 2, 2))
+    G0 = np.empty((m, 2))
+    G1 = np.empty((m, 2))
+    for j in range(m):
+        # State (q, q', p, p') with p' constant within the step.
+        A = np.array([[0.0, 1.0, 0.0, 0.0],
+                      [-omega[j] ** 2, -2.0 * zeta[j] * omega[j], 1.0, 0.0],
+                      [0.0, 0.0, 0.0, 1.0],
+                      [0.0, 0.0, 0.0, 0.0]])
+        E = sla.expm(A * h)
+        P[j] = E[:2, :2]
+        G1[j] = E[:2, 3] / h
+        G0[j] = E[:2, 2] - G1[j]
+    return P, G0, G1
+
+
+class ModalSuperposition:
+    """Modal superposition integrator, ``.run`` compatible with :class:`Newmark`.
+
+    Parameters
+    ----------
+    K, M : ndarray or sparse matrix, shape (n, n)
+        Stiffness [kN/m] and mass [t] of the structure (free DOFs).
+    modes : ModalResult or BridgeModes
+        Anything with ``omega`` (m,) [rad/s] and mass-normalised ``phi`` (n, m).
+    damping : float, ndarray (m,) or tuple (a0, a1)
+        Modal damping ratios (one for all modes or one per mode), or a tuple
+        read as Rayleigh coefficients ``C = a0 M + a1 K`` [1/s, s], giving
+        ``ζ_j = a0 / (2 ω_j) + a1 ω_j / 2``.
+    dt : float
+        Time step [s], > 0.
+    static_correction : bool, optional
+        Add the quasi-static response of the truncated modes (default True).
+        Needs one sparse factorisation of K (K must be non-singular).
+    """
+
+    def __init__(self, K: Matrix, M: Matrix, modes, damping, dt: float, *,
+                 static_correction: bool = True) -> None:
+        if not (dt > 0.0 and np.isfinite(dt)):
+            raise InputError("dt", dt, "the time step must be a finite number > 0")
+        phi = np.asarray(modes.phi, dtype=float)
+        omega = np.asarray(modes.omega, dtype=float)
+        if phi.ndim != 2 or phi.shape[1] != omega.size or phi.shape[0] != K.shape[0]:
+            raise InputError("modes", phi.shape,
+                             f"phi must be (n_dof={K.shape[0]}, n_modes={omega.size})")
+        self.n = K.shape[0]
+        self.dt = float(dt)
+        self.phi = phi
+        self.omega = omega
+        self.zeta = _modal_damping(damping, omega)
+        self.static_correction = bool(static_correction)
+        self.M = sp.csr_matrix(M) if sp.issparse(M) else np.asarray(M, dtype=float)
+        self.K = sp.csr_matrix(K) if sp.issparse(K) else np.asarray(K, dtype=float)
+        self._P, self._G0, self._G1 = _transition(omega, self.zeta, self.dt)
+        self._filters = [self._filter(j) for j in range(omega.size)]
+        self._k_solve: Callable[[np.ndarray], np.ndarray] | None = None
+        if self.static_correction:
+            if np.any(omega <= 0.0):
+                raise InputError("modes.omega", float(omega.min()),
+                                 "the static correction needs K non-singular (no rigid-body mode)")
+            if sp.issparse(K):
+                lu = spla.splu(sp.csc_matrix(K))
+                self._k_solve = lu.solve
+            else:
+                lu = sla.lu_factor(np.asarray(K, dtype=float))
+                self._k_solve = lambda b: sla.lu_solve(lu, b)
+
+    # -- modal coordinates -------------------------------------------------------------------
+    def _filter(self, j: int):
+        """Second-order recursive filters for q_j and q'_j driven by p_j."""
+        P, g0, g1 = self._P[j], self._G0[j], self._G1[j]
+        a = np.array([1.0, -np.trace(P), np.linalg.det(P)])
+        bq = np.array([g1[0], g0[0] - P[1, 1] * g1[0] + P[0, 1] * g1[1],
+                       -P[1, 1] * g0[0] + P[0, 1] * g0[1]])
+        bv = np.array([g1[1], P[1, 0] * g1[0] + g0[1] - P[0, 0] * g1[1],
+                       P[1, 0] * g0[0] - P[0, 0] * g0[1]])
+        Pinv = np.linalg.inv(P)
+        return a, bq, bv, Pinv
+
+    def modal_load(self, force) -> np.ndarray:
+        """Modal forces ``Φᵀ f`` [kN·√t... per unit modal mass], shape (m, n_t)."""
+        if sp.issparse(force):
+            return np.asarray((sp.csr_matrix(force).T @ self.phi).T)
+        return self.phi.T @ np.asarray(force, dtype=float)
+
+    def modal_response(self, p: np.ndarray, q0=None, qd0=None):
+        """Integrate all modal equations for the modal load history ``p`` (m, n_t).
+
+        Returns q, q', q'' (m, n_t), exact for p linear within each step.
+        """
+        m, n_t = p.shape
+        q0 = np.zeros(m) if q0 is None else np.asarray(q0, dtype=float)
+        qd0 = np.zeros(m) if qd0 is None else np.asarray(qd0, dtype=float)
+        Q = np.empty((m, n_t))
+        Qd = np.empty((m, n_t))
+        for j, (a, bq, bv, Pinv) in enumerate(self._filters):
+            # Past states consistent with x0 for p_-1 = p_-2 = 0:
+            # x_-1 = P^-1 (x0 - G1 p0), x_-2 = P^-1 x_-1.
+            x0 = np.array([q0[j], qd0[j]])
+            xm1 = Pinv @ (x0 - self._G1[j] * p[j, 0])
+            xm2 = Pinv @ xm1
+            zq = sig.lfiltic(bq, a, [xm1[0], xm2[0]], [0.0, 0.0])
+            zv = sig.lfiltic(bv, a, [xm1[1], xm2[1]], [0.0, 0.0])
+            Q[j] = sig.lfilter(bq, a, p[j], zi=zq)[0]
+            Qd[j] = sig.lfilter(bv, a, p[j], zi=zv)[0]
+        w2 = self.omega[:, None] ** 2
+        Qdd = p - 2.0 * (self.zeta * self.omega)[:, None] * Qd - w2 * Q
+        return Q, Qd, Qdd
+
+    # -- static correction -------------------------------------------------------------------
+    def residual_flexibility(self, rows, cols) -> np.ndarray:
+        """Block ``R[rows, cols]`` of ``K^-1 - Φ Ω^-2 Φᵀ``, dense (len(rows), len(cols)).
+
+        The cheaper side is solved: K is symmetric, so ``K^-1[rows, cols]`` is
+        obtained from min(len(rows), len(cols)) right-hand sides.
+        """
+        rows = np.asarray(rows, dtype=int)
+        cols = np.asarray(cols, dtype=int)
+        if self._k_solve is None:
+            return np.zeros((rows.size, cols.size))
+        small, other, transpose = (cols, rows, False) if cols.size <= rows.size \
+            else (rows, cols, True)
+        E = np.zeros((self.n, small.size))
+        E[small, np.arange(small.size)] = 1.0
+        X = self._k_solve(E)[other]           # K^-1[other, small]
+        Kinv = X.T if transpose else X
+        phi_w = self.phi / self.omega ** 2
+        return Kinv - phi_w[rows] @ self.phi[cols].T
+
+    # -- the Newmark-compatible driver -------------------------------------------------------
+    def run(
+        self,
+        force: Load,
+        n_steps: int | None = None,
+        *,
+        u0: np.ndarray | None = None,
+        v0: np.ndarray | None = None,
+        record: np.ndarray | None = None,
+        observer: Callable[[int, np.ndarray, np.ndarray, np.ndarray], None] | None = None,
+    ) -> TimeHistory:
+        """Integrate from t = 0; same arguments and result as :meth:`Newmark.run`.
+
+        The initial state is projected on the retained modes (``q0 = Φᵀ M u0``);
+        the part of ``u0`` outside them is not represented.
+        """
+        dofs = np.arange(self.n) if record is None else np.asarray(record, dtype=int)
+        q0 = None if u0 is None else self.phi.T @ (self.M @ np.asarray(u0, dtype=float))
+        qd0 = None if v0 is None else self.phi.T @ (self.M @ np.asarray(v0, dtype=float))
+        if callable(force) or observer is not None:
+            return self._run_stepwise(force, n_steps, q0, qd0, dofs, observer)
+        if force.shape[0] != self.n:
+            raise InputError("force", force.shape, f"the load must have {self.n} rows, one per DOF")
+        n_t = force.shape[1]
+        p = self.modal_load(force)
+        Q, Qd, Qdd = self.modal_response(p, q0, qd0)
+        U = self.phi[dofs] @ Q
+        if self.static_correction:
+            F = sp.csr_matrix(force)
+            loaded = np.flatnonzero(np.diff(F.indptr))
+            if loaded.size:
+                R = self.residual_flexibility(dofs, loaded)
+                U += np.asarray((F[loaded].T @ R.T).T)
+        return TimeHistory(t=np.arange(n_t) * self.dt, u=U, v=self.phi[dofs] @ Qd,
+                           a=self.phi[dofs] @ Qdd, dofs=dofs)
+
+    def _run_stepwise(self, force, n_steps, q0, qd0, dofs, observer) -> TimeHistory:
+        if callable(force):
+            n_t = n_steps
+            get = lambda i: np.asarray(force(i), dtype=float)  # noqa: E731
+        else:
+            n_t = force.shape[1]
+            Fc = sp.csc_matrix(force) if sp.issparse(force) else np.asarray(force, dtype=float)
+            get = (lambda i: Fc[:, [i]].toarray().ravel()) if sp.issparse(Fc) \
+                else (lambda i: Fc[:, i])
+        if n_t is None or n_t < 1:
+            raise InputError("n_steps", n_t, "the number of time points must be >= 1")
+        m = self.omega.size
+        q = np.zeros(m) if q0 is None else q0.copy()
+        qd = np.zeros(m) if qd0 is None else qd0.copy()
+        P, G0, G1 = self._P, self._G0, self._G1
+        w2 = self.omega ** 2
+        c = 2.0 * self.zeta * self.omega
+        phi_w = self.phi / w2 if self.static_correction else None
+        U, V, A = (np.empty((dofs.size, n_t)) for _ in range(3))
+        f = get(0)
+        p = self.phi.T @ f
+        for i in range(n_t):
+            if i > 0:
+                f_next = get(i)
+                p_next = self.phi.T @ f_next
+                q, qd = (P[:, 0, 0] * q + P[:, 0, 1] * qd + G0[:, 0] * p + G1[:, 0] * p_next,
+                         P[:, 1, 0] * q + P[:, 1, 1] * qd + G0[:, 1] * p + G1[:, 1] * p_next)
+                f, p = f_next, p_next
+            qdd = p - c * qd - w2 * q
+            u = self.phi @ q
+            if self.static_correction:
+                u = u + self._k_solve(f) - phi_w @ p
+            v, a = self.phi @ qd, self.phi @ qdd
+            U[:, i], V[:, i], A[:, i] = u[dofs], v[dofs], a[dofs]
+            if observer is not None:
+                observer(i, u, v, a)
+        return TimeHistory(t=np.arange(n_t) * self.dt, u=U, v=V, a=A, dofs=dofs)

@@ -1,0 +1,316 @@
+"""Run a study on Dask: independent tasks, reduced on the worker, stored as they arrive.
+
+Each run is one Dask task. The worker computes the run and reduces it to a
+small record (per-span maxima, DAFs, convergence, optional decimated
+histories), so the client holds only records in flight and its memory does not
+grow with the number of runs. The client writes each record to its own file
+as it arrives (:mod:`bridgedyn.study.store`) and keeps a bounded number of
+tasks in flight. Starting the same study again on the same folder runs only
+the runs not yet stored.
+
+A run function has the signature ``run_function(scenario_dict, speed_kmh,
+seed) -> dict`` (and accepts ``history_points=N`` when the study keeps
+histories). The dict it returns holds, per span, ``span_max_displacement``
+[m, downward positive], ``span_max_positive_moment`` [kN·m],
+``daf_displacement`` and ``daf_moment``; ``converged`` (bool),
+``n_iterations``, ``deviation_percent`` and ``warnings``; optionally
+``history_time`` [s], ``history_stations`` [m], ``history_displacement`` [m]
+and ``history_moment`` [kN·m] of shape (n_stations, n_points). An exception
+raised by the run function makes the run *failed*, recorded with its reason;
+it does not stop the study.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from bridgedyn.study.plan import RunSpec, StudyPlan, plan_study
+from bridgedyn.study.store import SPAN_VALUES, consolidate, open_store, stored_indices, write_run
+
+RunFunction = Callable[..., dict[str, Any]]
+#: One thread per BLAS library in each worker, so that n workers use n cores.
+SINGLE_THREAD_ENV: dict[str, str] = {
+    "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1",
+    "VECLIB_MAXIMUM_THREADS": "1", "NUMEXPR_NUM_THREADS": "1",
+}
+
+
+@dataclass(frozen=True)
+class StudyProgress:
+    """Where a study stands: counts of runs (this session and before)."""
+
+    total: int          #: runs in the plan
+    done: int           #: runs stored (ok, not converged or failed), resumed ones included
+    failed: int         #: runs stored as failed or not converged in this session
+    left: int           #: runs not stored yet
+    lost: int           #: runs whose worker died repeatedly; left for the next resume
+
+
+@dataclass(frozen=True)
+class StudyOutcome:
+    """What :func:`run_study` did.
+
+    Attributes
+    ----------
+    out_dir : Path
+    total : int
+        Runs in the plan.
+    resumed : int
+        Runs found already stored at the start (not run again).
+    ran : int
+        Runs stored in this session.
+    failed : int
+        Of those, runs that failed (exception or bad sample).
+    not_converged : int
+        Of those, runs that did not converge (stored, flagged).
+    lost : int
+        Runs not stored because their worker died repeatedly (run the same
+        command again to do them).
+    elapsed_s : float
+        Wall time of this session [s].
+    """
+
+    out_dir: Path
+    total: int
+    resumed: int
+    ran: int
+    failed: int
+    not_converged: int
+    lost: int
+    elapsed_s: float
+
+    @property
+    def complete(self) -> bool:
+        """Every planned run is stored."""
+        return self.resumed + self.ran == self.total
+
+
+def _speed_run_values(run: Any) -> dict[str, Any]:
+    last = run.iterations[-1]
+    return {
+        "span_max_displacement": np.asarray(last.span_max_displacement, float),
+        "span_max_positive_moment": np.asarray(last.span_max_positive_moment, float),
+        "daf_displacement": np.asarray(run.daf_displacement, float),
+        "daf_moment": np.asarray(run.daf_moment, float),
+        "converged": bool(run.converged),
+        "n_iterations": len(run.iterations),
+        "deviation_percent": last.deviation_percent,
+        "warnings": [str(w) for w in run.warnings],
+    }
+
+
+def _histories(run: Any, n_points: int) -> dict[str, np.ndarray]:
+    h = run.iterations[-1].histories
+    # Sampled, not averaged: a point kept is a true value of the history.
+    pick = np.unique(np.linspace(0, len(run.t) - 1, n_points).round().astype(int))
+    return {"history_time": np.asarray(run.t)[pick],
+            "history_stations": np.asarray(h.stations, float),
+            "history_displacement": np.asarray(h.vertical_displacement)[:, pick],
+            "history_moment": np.asarray(h.moment_vertical)[:, pick]}
+
+
+def run_one(scenario_dict: dict[str, Any], speed_kmh: float, seed: int, *,
+            history_points: int = 0) -> dict[str, Any]:
+    """Run one scenario at one speed with one seed and reduce it to the study's record.
+
+    Parameters
+    ----------
+    scenario_dict : dict
+        The scenario table (as read from TOML).
+    speed_kmh : float
+        Vehicle speed [km/h].
+    seed : int
+        Scenario seed (the road profile derives from it).
+    history_points : int, optional
+        Points of the decimated histories to keep (0: none).
+
+    Returns
+    -------
+    dict
+        The run record described in this module's docstring.
+    """
+    from bridgedyn.inputs.scenario import load_scenario
+    from bridgedyn.run import run_scenario
+
+    data = dict(scenario_dict)
+    data["seed"] = int(seed)
+    scenario = load_scenario(data)
+    result = run_scenario(scenario, speeds_kmh=[float(speed_kmh)])
+    run = result.runs[0]
+    rec = _speed_run_values(run)
+    if history_points > 0:
+        rec.update(_histories(run, history_points))
+    return rec
+
+
+def _run_task(payload: dict[str, Any], run_function: RunFunction) -> dict[str, Any]:
+    """The worker's side of one run: compute, reduce, and catch any failure."""
+    rec = {k: payload[k] for k in ("index", "speed_kmh", "seed", "replicate", "values")}
+    t0 = time.perf_counter()
+    if payload["bad_sample"]:
+        rec.update(status="failed", reason=payload["bad_sample"], elapsed_s=0.0)
+        return rec
+    kwargs = {"history_points": payload["history_points"]} if payload["history_points"] else {}
+    try:
+        out = run_function(payload["scenario"], payload["speed_kmh"], payload["seed"], **kwargs)
+        missing = [k for k in SPAN_VALUES if k not in out]
+        if missing:
+            msg = f"the run function returned no {', '.join(missing)}"
+            raise KeyError(msg)
+        rec.update(out)
+        rec["converged"] = bool(out.get("converged", True))
+        rec["status"] = "ok" if rec["converged"] else "not-converged"
+        rec["reason"] = "" if rec["converged"] else "did not converge: " + "; ".join(
+            map(str, out.get("warnings", ())))
+    except Exception as exc:  # a failed run is a result of the study, not its end
+        rec.update(status="failed", reason=f"{type(exc).__name__}: {exc}"[:2000])
+    rec["elapsed_s"] = time.perf_counter() - t0
+    return rec
+
+
+def _payload(plan: StudyPlan, spec: RunSpec) -> dict[str, Any]:
+    return {"index": spec.index, "speed_kmh": spec.speed_kmh, "seed": spec.seed,
+            "replicate": spec.replicate, "values": dict(spec.values),
+            "bad_sample": spec.bad_sample, "scenario": plan.scenario(spec),
+            "history_points": plan.study.keep.history_points}
+
+
+def run_alone(plan: StudyPlan, index: int, run_function: RunFunction | None = None
+              ) -> dict[str, Any]:
+    """Run ``index`` of ``plan`` in this process, as the study would (to repeat one run)."""
+    return _run_task(_payload(plan, plan.runs[index]), run_function or run_one)
+
+
+@contextmanager
+def _dask_client(scheduler: str | None, n_workers: int | None) -> Iterator[Any]:
+    from distributed import Client, LocalCluster
+
+    if scheduler is not None:
+        with Client(scheduler) as client:
+            yield client
+        return
+    n = n_workers or os.cpu_count() or 1
+    with LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                      dashboard_address=":0", env=SINGLE_THREAD_ENV) as cluster, \
+            Client(cluster) as client:
+        yield client
+
+
+def _infrastructure_errors() -> tuple[type[BaseException], ...]:
+    from concurrent.futures import CancelledError
+
+    from distributed import KilledWorker
+    from distributed.comm import CommClosedError
+
+    return (KilledWorker, CancelledError, CommClosedError, TimeoutError)
+
+
+def run_study(study: Any, out_dir: str | Path, *, scheduler: str | None = None,
+              n_workers: int | None = None,
+              progress: Callable[[StudyProgress], None] | None = None,
+              run_function: RunFunction | None = None,
+              max_in_flight: int | None = None) -> StudyOutcome:
+    """Run (or resume) a study on Dask, storing every run as it arrives.
+
+    Parameters
+    ----------
+    study : StudyPlan, StudyInput, dict or path
+        The study; a plan is used as it is, anything else is planned with
+        :func:`bridgedyn.study.plan.plan_study`.
+    out_dir : str or Path
+        Results folder. Runs already stored there are not run again.
+    scheduler : str, optional
+        Address of an existing Dask scheduler (``tcp://host:8786``); by
+        default a local cluster of ``n_workers`` processes is started.
+    n_workers : int, optional
+        Worker processes of the local cluster (default: one per core), each
+        single-threaded, BLAS included.
+    progress : callable, optional
+        Called with a :class:`StudyProgress` at the start and after each
+        stored run. An exception it raises stops the study cleanly (runs
+        stored so far are kept).
+    run_function : callable, optional
+        Default :func:`run_one` (the end-to-end run). Must be importable on
+        the workers (a module-level function).
+    max_in_flight : int, optional
+        Tasks submitted but not yet stored; default twice the worker threads.
+
+    Returns
+    -------
+    StudyOutcome
+        Counts; ``out_dir/study.nc`` holds every stored run
+        (:func:`bridgedyn.study.store.consolidate`).
+    """
+    t0 = time.perf_counter()
+    plan = study if isinstance(study, StudyPlan) else plan_study(study)
+    out = open_store(out_dir, plan)
+    have = stored_indices(out)
+    todo = [r for r in plan.runs if r.index not in have]
+    counts = {"ran": 0, "failed": 0, "not_converged": 0, "lost": 0}
+
+    def report() -> None:
+        if progress is not None:
+            done = len(have) + counts["ran"]
+            progress(StudyProgress(len(plan.runs), done, counts["failed"] + counts["not_converged"],
+                                   len(plan.runs) - done, counts["lost"]))
+
+    report()
+    if todo:
+        with _dask_client(scheduler, n_workers) as client:
+            _drive(client, plan, todo, out, run_function or run_one, max_in_flight, counts, report)
+    consolidate(out)
+    return StudyOutcome(out, len(plan.runs), len(have), counts["ran"], counts["failed"],
+                        counts["not_converged"], counts["lost"], time.perf_counter() - t0)
+
+
+def _drive(client: Any, plan: StudyPlan, todo: list[RunSpec], out: Path,
+           run_function: RunFunction, max_in_flight: int | None, counts: dict[str, int],
+           report: Callable[[], None]) -> None:
+    from distributed import as_completed
+
+    lost_errors = _infrastructure_errors()
+    threads = sum(client.nthreads().values()) or 1
+    limit = max_in_flight or max(2, 2 * threads)
+    pending = iter(todo)
+    running = as_completed()
+    in_flight: set[Any] = set()
+
+    def submit_next() -> None:
+        spec = next(pending, None)
+        if spec is not None:
+            fut = client.submit(_run_task, _payload(plan, spec), run_function,
+                                key=f"bridgedyn-run-{plan.digest[:16]}-{spec.index:06d}")
+            in_flight.add(fut)
+            running.add(fut)
+
+    for _ in range(limit):
+        submit_next()
+    try:
+        for fut in running:
+            in_flight.discard(fut)
+            try:
+                rec = fut.result()
+            except lost_errors:
+                counts["lost"] += 1
+                rec = None
+            fut.release()
+            if rec is not None:
+                write_run(out, rec)
+                counts["ran"] += 1
+                if rec["status"] == "failed":
+                    counts["failed"] += 1
+                elif rec["status"] == "not-converged":
+                    counts["not_converged"] += 1
+            report()
+            submit_next()
+    finally:
+        if in_flight:
+            client.cancel(list(in_flight))

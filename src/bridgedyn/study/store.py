@@ -1,0 +1,236 @@
+"""The results folder of a study: one small netCDF file per finished run, then one dataset.
+
+Layout of ``out_dir``::
+
+    study.json            the plan's digest, size and the study itself
+    runs/run-000123.nc    one file per finished run (ok, not converged, or failed with its reason)
+    study.nc              every stored run consolidated (dimension ``run``, ``span``)
+
+Each run file is written to a temporary file in ``runs/`` and moved into place
+with :func:`os.replace`, so a file exists only when complete: resuming is the
+plan minus the files present, and a run is never lost or counted twice (a run
+written twice, after a worker died at the wrong moment, replaces its own file
+with the same numbers).
+
+Units: displacements [m, downward positive], moments [kN·m], speeds [km/h],
+DAFs dimensionless.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import tempfile
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from bridgedyn.errors import InputError
+from bridgedyn.study.plan import StudyPlan
+
+#: Per-span values every run record carries, with their units.
+SPAN_VALUES: dict[str, str] = {
+    "span_max_displacement": "m",
+    "span_max_positive_moment": "kN*m",
+    "daf_displacement": "1",
+    "daf_moment": "1",
+}
+#: Decimated histories a record may carry: name -> (dimensions, unit).
+HISTORY_VALUES: dict[str, tuple[tuple[str, ...], str]] = {
+    "history_time": (("history_time",), "s"),
+    "history_stations": (("history_station",), "m"),
+    "history_displacement": (("history_station", "history_time"), "m"),
+    "history_moment": (("history_station", "history_time"), "kN*m"),
+}
+STUDY_FILE = "study.json"
+RUNS_DIR = "runs"
+DATASET_FILE = "study.nc"
+_RUN_FILE = re.compile(r"run-(\d+)\.nc")
+
+
+def netcdf_engine() -> str:
+    """``h5netcdf`` (netCDF-4) when h5py is installed, else SciPy's netCDF-3 writer."""
+    try:
+        import h5py  # noqa: F401
+    except ImportError:
+        return "scipy"
+    return "h5netcdf"
+
+
+def _write_atomic(ds: xr.Dataset, target: Path) -> None:
+    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+    os.close(fd)
+    try:
+        ds.to_netcdf(tmp, engine=netcdf_engine())
+        os.replace(tmp, target)
+    finally:
+        Path(tmp).unlink(missing_ok=True)
+
+
+def _write_text_atomic(text: str, target: Path) -> None:
+    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+    with os.fdopen(fd, "w", encoding="utf-8") as f:
+        f.write(text)
+    os.replace(tmp, target)
+
+
+def run_file(out_dir: str | Path, index: int) -> Path:
+    """Path of run ``index``'s file in ``out_dir``."""
+    return Path(out_dir) / RUNS_DIR / f"run-{index:06d}.nc"
+
+
+def stored_indices(out_dir: str | Path) -> set[int]:
+    """Indices of the runs whose file is in ``out_dir/runs`` (complete by construction)."""
+    folder = Path(out_dir) / RUNS_DIR
+    if not folder.is_dir():
+        return set()
+    return {int(m.group(1)) for p in folder.iterdir() if (m := _RUN_FILE.fullmatch(p.name))}
+
+
+def open_store(out_dir: str | Path, plan: StudyPlan) -> Path:
+    """Create ``out_dir`` for ``plan``, or check that it already holds this same plan.
+
+    Raises
+    ------
+    InputError
+        If ``out_dir`` holds the runs of another study (its plan digest differs).
+    """
+    out = Path(out_dir)
+    (out / RUNS_DIR).mkdir(parents=True, exist_ok=True)
+    for p in (out / RUNS_DIR).glob(".run-*.tmp"):  # left by a client that was killed mid-write
+        p.unlink(missing_ok=True)
+    meta = out / STUDY_FILE
+    if meta.is_file():
+        old = json.loads(meta.read_text(encoding="utf-8"))
+        if old.get("digest") != plan.digest:
+            raise InputError("out", str(out), "holds the runs of another study (its plan "
+                             "differs); give a new --out folder or empty this one")
+        return out
+    _write_text_atomic(json.dumps({
+        "name": plan.study.name, "digest": plan.digest, "n_runs": len(plan.runs),
+        "varied": list(plan.varied), "study": plan.study.model_dump(mode="json"),
+    }, indent=2) + "\n", meta)
+    return out
+
+
+def write_run(out_dir: str | Path, record: Mapping[str, Any]) -> Path:
+    """Store one run record (see :mod:`bridgedyn.study.execute`) as ``runs/run-NNNNNN.nc``."""
+    spans = {k: np.asarray(record.get(k, ()), dtype=float) for k in SPAN_VALUES}
+    data = {k: ("span", v, {"units": SPAN_VALUES[k]}) for k, v in spans.items()}
+    for k, (dims, unit) in HISTORY_VALUES.items():
+        if record.get(k) is not None:
+            data[k] = (dims, np.asarray(record[k], dtype=float), {"units": unit})
+    dev = record.get("deviation_percent")
+    attrs = {
+        "index": int(record["index"]),
+        "status": str(record["status"]),
+        "reason": str(record.get("reason", "")),
+        "speed_kmh": float(record["speed_kmh"]),
+        # Seeds are 63-bit; netCDF-3 has no 64-bit integers, so keep their digits.
+        "seed": str(int(record["seed"])),
+        "replicate": int(record.get("replicate", 0)),
+        "converged": int(bool(record.get("converged", False))),
+        "n_iterations": int(record.get("n_iterations", 0)),
+        "deviation_percent": float("nan") if dev is None else float(dev),
+        "elapsed_s": float(record.get("elapsed_s", float("nan"))),
+        "warnings": json.dumps(list(record.get("warnings", ()))),
+        "values": json.dumps(record.get("values", {})),
+    }
+    target = run_file(out_dir, attrs["index"])
+    _write_atomic(xr.Dataset(data, attrs=attrs), target)
+    return target
+
+
+def read_run(path: str | Path) -> dict[str, Any]:
+    """The run record stored in ``path`` (inverse of :func:`write_run`)."""
+    ds = xr.load_dataset(path, engine=netcdf_engine())
+    a = ds.attrs
+    rec: dict[str, Any] = {k: ds[k].values for k in ds.data_vars}
+    rec.update(index=int(a["index"]), status=str(a["status"]), reason=str(a["reason"]),
+               speed_kmh=float(a["speed_kmh"]), seed=int(a["seed"]),
+               replicate=int(a["replicate"]), converged=bool(a["converged"]),
+               n_iterations=int(a["n_iterations"]), elapsed_s=float(a["elapsed_s"]),
+               deviation_percent=None if np.isnan(a["deviation_percent"])
+               else float(a["deviation_percent"]),
+               warnings=json.loads(a["warnings"]), values=json.loads(a["values"]))
+    return rec
+
+
+def _pad(rows: list[np.ndarray], n: int) -> np.ndarray:
+    out = np.full((len(rows), n), np.nan)
+    for i, r in enumerate(rows):
+        out[i, : r.size] = r
+    return out
+
+
+def _table(records: list[dict[str, Any]], varied: list[str]) -> xr.Dataset:
+    n_span = max((np.asarray(r[k]).size for r in records for k in SPAN_VALUES), default=0)
+    data = {k: (("run", "span"), _pad([np.asarray(r[k], float) for r in records], n_span),
+                {"units": u}) for k, u in SPAN_VALUES.items()}
+    coords: dict[str, Any] = {"run": [r["index"] for r in records],
+                              "span": np.arange(1, n_span + 1)}
+    per_run = {
+        "speed_kmh": ([r["speed_kmh"] for r in records], "km/h"),
+        "seed": ([str(r["seed"]) for r in records], ""),
+        "replicate": ([r["replicate"] for r in records], ""),
+        "status": ([r["status"] for r in records], ""),
+        "reason": ([r["reason"] for r in records], ""),
+        "converged": ([int(r["converged"]) for r in records], ""),
+        "n_iterations": ([r["n_iterations"] for r in records], ""),
+        "elapsed_s": ([r["elapsed_s"] for r in records], "s"),
+    }
+    for k, (v, unit) in per_run.items():
+        coords[k] = ("run", np.asarray(v), {"units": unit} if unit else {})
+    for key in varied:
+        if key == "analysis.speeds_kmh":
+            continue
+        vals = [r["values"].get(key) for r in records]
+        is_num = all(isinstance(v, int | float) and not isinstance(v, bool) for v in vals)
+        coords[key] = ("run", np.asarray(vals, dtype=float if is_num else str),
+                       {"long_name": f"study parameter {key}"})
+    return xr.Dataset(data, coords=coords)
+
+
+def consolidate(out_dir: str | Path) -> xr.Dataset:
+    """Gather every stored run of ``out_dir`` into one dataset, written to ``study.nc``.
+
+    Returns
+    -------
+    xarray.Dataset
+        Dimensions ``run`` (stored runs, by index) and ``span`` (from 1).
+        Variables: ``span_max_displacement`` [m], ``span_max_positive_moment``
+        [kN·m], ``daf_displacement``, ``daf_moment`` (NaN for a failed run);
+        per-run coordinates ``speed_kmh``, ``seed`` (digits), ``replicate``,
+        ``status`` ("ok", "not-converged", "failed"), ``reason``,
+        ``converged``, ``n_iterations``, ``elapsed_s`` and one per varied
+        scenario key (named by the key). Attributes: ``n_planned``,
+        ``n_stored``, ``digest``, ``varied`` (JSON list).
+    """
+    out = Path(out_dir)
+    meta_path = out / STUDY_FILE
+    if not meta_path.is_file():
+        raise InputError("study-dir", str(out), "is not a study results folder (no study.json)")
+    meta = json.loads(meta_path.read_text(encoding="utf-8"))
+    records = [read_run(run_file(out, i)) for i in sorted(stored_indices(out))]
+    ds = _table(records, list(meta["varied"]))
+    ds.attrs.update(name=meta["name"], digest=meta["digest"], n_planned=int(meta["n_runs"]),
+                    n_stored=len(records), varied=json.dumps(meta["varied"]),
+                    conventions="displacement downward positive [m]; sagging moment positive "
+                                "[kN*m]; DAF = dynamic / crawl maximum per span")
+    _write_atomic(ds, out / DATASET_FILE)
+    return ds
+
+
+def load_dataset(out_dir: str | Path) -> xr.Dataset:
+    """The consolidated dataset of ``out_dir`` (consolidating first when runs were added)."""
+    out = Path(out_dir)
+    path = out / DATASET_FILE
+    if path.is_file():
+        ds = xr.load_dataset(path, engine=netcdf_engine())
+        if int(ds.attrs.get("n_stored", -1)) == len(stored_indices(out)):
+            return ds
+    return consolidate(out)

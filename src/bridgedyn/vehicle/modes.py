@@ -1,0 +1,129 @@
+"""Undamped natural modes of a vehicle, each labelled by the motion that carries its energy.
+
+The label of a mode comes from the share of its kinetic energy
+(``m_j φ_j²``, equal to the strain-free share of the modal mass for the
+diagonal mass matrices of these models) in each kind of motion:
+
+``"body bounce"``, ``"body roll"``, ``"body pitch"``
+    The sprung body moves up and down, rolls about the longitudinal axis or
+    pitches about the transverse axis (the paper's "bounce / roll / pitch of the
+    suspended mass", Table 3).
+``"axle hop (axle k)"``
+    The two unsprung masses of axle k move up and down together (wheel hop).
+``"axle tramp (axle k)"``
+    The two unsprung masses of axle k move in opposite directions, the axle
+    rolls (the paper's "roll of the non-suspended mass").
+``"axle hop (axles i, j in phase)"`` / ``"(axles i, j in antiphase)"``
+    Several axles share the motion; "in antiphase" means the axles move in
+    opposite directions, a pitch of the unsprung masses (the paper's "pitch of
+    the non-suspended mass"). The same for tramp.
+
+Axles are numbered from 1 at the front. A quarter car's wheel-hop mode is
+``"axle hop (axle 1)"``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from bridgedyn.solvers.modal import modal
+from bridgedyn.vehicle.model import RoadVehicle
+
+#: An axle takes part in a shared motion when it holds this share of that motion's energy.
+_SHARE = 0.2
+
+
+@dataclass(frozen=True)
+class VehicleModes:
+    """Natural modes of a vehicle on a rigid road (tyres on fixed ground).
+
+    Attributes
+    ----------
+    frequencies_hz : ndarray, shape (n_dof,)
+        Undamped natural frequencies [Hz], ascending.
+    labels : tuple of str, length n_dof
+        What moves in each mode (see the module docstring).
+    shapes : ndarray, shape (n_dof, n_dof)
+        Mass-normalised mode shapes, one per column, in the vehicle's DOF order.
+    """
+
+    frequencies_hz: np.ndarray
+    labels: tuple[str, ...]
+    shapes: np.ndarray
+
+
+def vehicle_modes(vehicle: RoadVehicle) -> VehicleModes:
+    """All undamped natural modes of ``vehicle``, ascending, with labels.
+
+    Parameters
+    ----------
+    vehicle : RoadVehicle
+
+    Returns
+    -------
+    VehicleModes
+    """
+    M, _, K = vehicle.matrices()
+    result = modal(K, M, vehicle.n_dof)
+    labels = tuple(mode_label(vehicle, result.phi[:, j], M) for j in range(vehicle.n_dof))
+    return VehicleModes(frequencies_hz=result.frequencies_hz, labels=labels, shapes=result.phi)
+
+
+def motion_energies(vehicle: RoadVehicle, shape: np.ndarray, M: np.ndarray) -> dict:
+    """Kinetic energy of one mode shape split by kind of motion.
+
+    Returns
+    -------
+    dict
+        ``{"body bounce": e, "body roll": e, "body pitch": e, "hop": {axle: (e, amplitude)},
+        "tramp": {axle: (e, amplitude)}}``; axles from 0 at the front. The
+        amplitude is the signed mean (hop) or half difference (tramp) of the
+        axle's left and right unsprung displacements.
+    """
+    m = np.diag(M)
+    out: dict = {f"body {name}": float(m[j] * shape[j] ** 2)
+                 for j, name in enumerate(vehicle.body_motion)}
+    hop: dict[int, tuple[float, float]] = {}
+    tramp: dict[int, tuple[float, float]] = {}
+    n_body = len(vehicle.body_motion)
+    wheel_dof, wheel_y, wheel_axle = vehicle.wheel_dof, vehicle.wheel_y, vehicle.wheel_axle
+    for axle in np.unique(wheel_axle):
+        wheels = [i for i in np.flatnonzero(wheel_axle == axle) if wheel_dof[i] >= n_body]
+        if not wheels:
+            continue
+        dofs = wheel_dof[wheels]
+        mass = float(m[dofs].mean())
+        if len(wheels) == 2:
+            left, right = (dofs[0], dofs[1]) if wheel_y[wheels[0]] > 0 else (dofs[1], dofs[0])
+            h = 0.5 * (shape[left] + shape[right])
+            t = 0.5 * (shape[left] - shape[right])
+            # Equal masses on an axle: m(uL² + uR²) = 2m(h² + t²) splits exactly.
+            hop[int(axle)] = (2 * mass * h * h, float(h))
+            tramp[int(axle)] = (2 * mass * t * t, float(t))
+        else:
+            u = shape[dofs]
+            hop[int(axle)] = (float(np.sum(m[dofs] * u * u)), float(u.mean()))
+    out["hop"], out["tramp"] = hop, tramp
+    return out
+
+
+def mode_label(vehicle: RoadVehicle, shape: np.ndarray, M: np.ndarray) -> str:
+    """Label of one mode shape from its dominant kind of motion (module docstring)."""
+    energy = motion_energies(vehicle, shape, M)
+    totals = {key: value for key, value in energy.items() if key.startswith("body")}
+    for kind in ("hop", "tramp"):
+        totals[kind] = sum(e for e, _ in energy[kind].values())
+    dominant = max(totals, key=totals.get)
+    if dominant.startswith("body"):
+        return dominant
+    per_axle = energy[dominant]
+    share = {axle: e / totals[dominant] for axle, (e, _) in per_axle.items()}
+    axles = sorted(a for a, s in share.items() if s >= _SHARE)
+    name = f"axle {dominant}"
+    if len(axles) == 1:
+        return f"{name} (axle {axles[0] + 1})"
+    signs = {np.sign(per_axle[a][1]) for a in axles}
+    phase = "in phase" if len(signs) == 1 else "in antiphase"
+    return f"{name} (axles {', '.join(str(a + 1) for a in axles)} {phase})"

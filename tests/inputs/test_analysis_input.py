@@ -1,0 +1,66 @@
+"""The [analysis] table: defaults of the paper's case, key-path errors, TOML round trip."""
+
+import tomllib
+
+import pytest
+
+from bridgedyn.errors import InputError
+from bridgedyn.inputs import toml_text
+from bridgedyn.inputs.analysis import AnalysisInput
+from bridgedyn.inputs.base import validate
+
+
+def test_defaults_are_the_paper_case():
+    """Schmidt & Mazzilli (2017), section 3: 40/60/80 km/h, 1 % tolerance, l = 3.15 m, node load."""
+    a = AnalysisInput()
+    assert a.speeds_kmh == [40.0, 60.0, 80.0]
+    assert a.tolerance_percent == pytest.approx(1.0, abs=0.0)
+    assert a.lane_offset == pytest.approx(3.15, abs=0.0)
+    assert (a.method, a.load_mode, a.integrator) == ("iterative", "node", "newmark")
+
+
+@pytest.mark.parametrize(
+    ("data", "path"),
+    [
+        ({"speeds_kmh": [40, 0]}, "analysis.speeds_kmh[1]"),
+        ({"speeds_kmh": [-5]}, "analysis.speeds_kmh[0]"),
+        ({"speeds_kmh": ["fast"]}, "analysis.speeds_kmh[0]"),
+        ({"speeds_kmh": []}, "analysis.speeds_kmh"),
+        ({"dt": 0.0}, "analysis.dt"),
+        ({"load_mode": "nodes"}, "analysis.load_mode"),
+        ({"relaxation": 1.5}, "analysis.relaxation"),
+        ({"newmark": {"alpha": 0.2}}, "analysis.newmark.alpha"),
+        ({"tolerance": 1.0}, "analysis.tolerance"),
+    ],
+)
+def test_bad_value_names_its_key_path(data, path):
+    with pytest.raises(InputError) as err:
+        validate(AnalysisInput, data, "analysis")
+    assert err.value.field == path
+    assert str(err.value).startswith(path + " = ")
+
+
+def test_speed_given_twice_is_rejected():
+    with pytest.raises(InputError, match=r"given twice \(item \[2\]\)"):
+        validate(AnalysisInput, {"speeds_kmh": [40, 60, 40]}, "analysis")
+
+
+def test_with_speeds_validates():
+    a = AnalysisInput().with_speeds([50.0])
+    assert a.speeds_kmh == [50.0]
+    with pytest.raises(InputError) as err:
+        AnalysisInput().with_speeds([50.0, 0.0])
+    assert err.value.field == "analysis.speeds_kmh[1]"
+
+
+def test_toml_round_trip_of_every_field():
+    a = AnalysisInput(speeds_kmh=[30.5], dt=0.002, history_stations=[10.0, 20.0],
+                      newmark={"beta": 0.3, "gamma": 0.6, "alpha": -0.1}, direction="reverse")
+    text = toml_text.dumps({"analysis": a.model_dump(mode="json", exclude_none=True)})
+    back = validate(AnalysisInput, tomllib.loads(text)["analysis"], "analysis")
+    assert back == a
+
+
+def test_toml_writer_quotes_odd_keys_and_strings():
+    data = {"a b": 'say "hi"\n', "t": {"x": [1, 2.5, True]}, "arr": [{"k": 1}, {"k": 2}]}
+    assert tomllib.loads(toml_text.dumps(data)) == data

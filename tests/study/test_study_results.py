@@ -1,0 +1,101 @@
+"""Store, statistics and report of a study, on runs written directly (no Dask)."""
+
+import json
+
+import numpy as np
+import pytest
+from study_toy import TOY_BASE, toy_load
+
+from bridgedyn.study import consolidate, plan_study, read_run, write_report
+from bridgedyn.study.stats import daf_against_speed, sensitivity, span_statistics, status_counts
+from bridgedyn.study.store import open_store, run_file, stored_indices, write_run
+
+
+def _fill(tmp_path, n_per_speed=40, speeds=(20.0, 60.0, 100.0), fail=(3,)):
+    """Runs whose DAF = 1 + speed/1000 + noise (span 1) and 2x that excess (span 2)."""
+    plan = plan_study({"base": TOY_BASE, "seed": 2, "replicates": n_per_speed,
+                       "grid": {"analysis.speeds_kmh": list(speeds)},
+                       "random": {"road.iri_m_per_km": {"kind": "uniform", "low": 1, "high": 5}}},
+                      load=toy_load)
+    open_store(tmp_path, plan)
+    rng = np.random.default_rng(0)
+    for r in plan.runs:
+        iri = dict(r.values)["road.iri_m_per_km"]
+        excess = r.speed_kmh / 1000 + 0.01 * iri + 0.001 * rng.standard_normal()
+        daf = np.array([1 + excess, 1 + 2 * excess])
+        rec = {"index": r.index, "speed_kmh": r.speed_kmh, "seed": r.seed,
+               "replicate": r.replicate, "values": dict(r.values), "converged": True,
+               "n_iterations": 3, "deviation_percent": 0.4, "warnings": [], "elapsed_s": 0.1,
+               "status": "ok", "reason": "", "daf_displacement": daf, "daf_moment": daf,
+               "span_max_displacement": 0.01 * daf, "span_max_positive_moment": 1000 * daf}
+        if r.index in fail:
+            rec.update(status="failed", reason="RuntimeError: boom", converged=False)
+            for k in ("daf_displacement", "daf_moment", "span_max_displacement",
+                      "span_max_positive_moment"):
+                rec[k] = []
+        write_run(tmp_path, rec)
+    return plan, consolidate(tmp_path)
+
+
+def test_run_file_round_trip_keeps_63_bit_seed_and_values(tmp_path):
+    plan, _ = _fill(tmp_path, n_per_speed=2)
+    rec = read_run(run_file(tmp_path, 1))
+    assert rec["seed"] == plan.runs[1].seed and rec["seed"] > 2**40
+    assert rec["values"] == json.loads(json.dumps(dict(plan.runs[1].values)))
+    assert rec["deviation_percent"] == pytest.approx(0.4)
+    assert stored_indices(tmp_path) == set(range(len(plan.runs)))
+
+
+def test_consolidated_dataset_has_one_row_per_run_and_nan_for_failed(tmp_path):
+    plan, ds = _fill(tmp_path, n_per_speed=4)
+    assert ds.sizes == {"run": len(plan.runs), "span": 2}
+    assert str(ds["status"].sel(run=3).values) == "failed"
+    assert np.isnan(ds["daf_moment"].sel(run=3)).all()
+    assert status_counts(ds) == {"ok": 11, "not-converged": 0, "failed": 1, "planned": 12,
+                                 "missing": 0}
+    assert "road.iri_m_per_km" in ds.coords
+
+
+def test_statistics_match_numpy_on_the_ok_runs(tmp_path):
+    _, ds = _fill(tmp_path)
+    ok = ds.where(ds["status"] == "ok", drop=True)
+    x = ok["daf_moment"].values[:, 1]
+    s = next(s for s in span_statistics(ds) if s.response == "daf_moment" and s.span == 2)
+    assert s.n == 119
+    np.testing.assert_allclose([s.mean, s.std, s.characteristic],
+                               [x.mean(), x.std(ddof=1), np.quantile(x, 0.95)], rtol=1e-12)
+
+
+def test_daf_against_speed_recovers_the_trend(tmp_path):
+    """Mean DAF per speed = 1 + v/1000 + 0.01 mean(IRI of those runs) + noise.
+
+    The noise has std 0.001, so its mean over ~40 runs is within 4 * 0.001 / sqrt(39).
+    """
+    _, ds = _fill(tmp_path)
+    ok = ds.where(ds["status"] == "ok", drop=True)
+    t = daf_against_speed(ds, "daf_moment")
+    for v in t["speed_kmh"].values:
+        iri = ok["road.iri_m_per_km"].values[ok["speed_kmh"].values == v]
+        assert float(t["mean"].sel(span=1, speed_kmh=v)) == pytest.approx(
+            1 + v / 1000 + 0.01 * iri.mean(), abs=4 * 0.001 / np.sqrt(39))
+    assert (t["p05"] <= t["mean"]).all() and (t["mean"] <= t["p95"]).all()
+    assert t["n"].sel(span=1).values.tolist() == [39, 40, 40]
+
+
+def test_sensitivity_ranks_speed_and_roughness(tmp_path):
+    """DAF rises with speed and IRI: both Spearman correlations are clearly positive."""
+    _, ds = _fill(tmp_path)
+    rho = sensitivity(ds, "daf_moment")
+    assert set(rho) == {"analysis.speeds_kmh", "road.iri_m_per_km"}
+    # Speed spreads the excess by 0.08, IRI by 0.04: speed ranks higher.
+    assert rho["analysis.speeds_kmh"][0] > rho["road.iri_m_per_km"][0] > 0.2
+
+
+def test_report_writes_figures_and_tables(tmp_path):
+    _fill(tmp_path, n_per_speed=5)
+    paths = write_report(tmp_path)
+    names = {p.name for p in paths}
+    assert {"daf-speed-moment.png", "statistics.csv", "daf-speed.csv", "summary.md"} <= names
+    assert all(p.stat().st_size > 0 for p in paths)
+    text = (tmp_path / "report" / "summary.md").read_text()
+    assert "1 failed" in text and "RuntimeError: boom" in text
