@@ -11,6 +11,7 @@ speed (so the speeds differ only in speed), then per speed the iterative method
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -156,6 +157,8 @@ def run_scenario(scenario: Scenario, *, speeds_kmh: list[float] | None = None,
     for k, v_kmh in enumerate(a.speeds_kmh):
         report = None if progress is None else _reporter(progress, v_kmh, k, n_speeds)
         run = _run_speed(bridge, vehicle, profile, v_kmh, a, options, report)
+        # Keep the speed exactly as given (km/h -> m/s -> km/h may round).
+        run = dataclasses.replace(run, speed_kmh=float(v_kmh))
         runs.append(run)
         if progress is not None:
             progress(RunProgress(v_kmh, k, n_speeds, len(run.iterations),
@@ -175,10 +178,11 @@ def _reporter(progress, speed_kmh: float, k: int, n_speeds: int):
 def _run_speed(bridge, vehicle, profile, speed_kmh: float, a, options, report):
     from bridgedyn.coupling import iteration as coupling
 
-    kwargs = {"speed": kmh_to_ms(speed_kmh), **a.path_options(), "options": options}
+    kwargs = {"speed": kmh_to_ms(speed_kmh), **a.path_options(), "options": options,
+              "progress": report}
     if a.method == "moving-force":
         return coupling.run_moving_force(bridge, vehicle, profile, **kwargs)
-    return coupling.run_iterative(bridge, vehicle, profile, progress=report, **kwargs)
+    return coupling.run_iterative(bridge, vehicle, profile, **kwargs)
 
 
 def _check_geometry(scenario: Scenario, bridge, vehicle) -> None:

@@ -149,6 +149,12 @@ def test_gravity_reactions_balance_the_weight():
     assert -f0[2] == pytest.approx(-react[0, 2], rel=1e-9)
     op = a.element_force_operator(0)
     np.testing.assert_allclose(op @ u, a.element_end_forces(u, 0), rtol=1e-12)
+    all_forces = a.end_forces(u)
+    for e in (0, 3, 7):
+        np.testing.assert_allclose(all_forces[e], a.element_end_forces(u, e), rtol=1e-12,
+                                   atol=1e-9 * np.abs(all_forces).max())
+    np.testing.assert_allclose(a.end_forces(np.c_[u, 2 * u])[:, :, 1], 2 * all_forces,
+                               rtol=1e-12, atol=1e-9 * np.abs(all_forces).max())
 
 
 def test_mechanism_is_an_input_error():

@@ -6,7 +6,14 @@ Derivations of the references: docs/verification-frame.md.
 import numpy as np
 import pytest
 
-from bridgedyn.bridge import FrameModel, assemble, bridge_modes, gravity_load, static
+from bridgedyn.bridge import (
+    FrameModel,
+    assemble,
+    bridge_modes,
+    gravity_end_loads,
+    gravity_load,
+    static,
+)
 from bridgedyn.bridge.analysis import support_reactions
 from bridgedyn.units import G as GRAV
 
@@ -51,6 +58,21 @@ def test_simply_supported_beam_frequencies(kind, inertia):
         errors.append(w / exact - 1)
     np.testing.assert_allclose(errors[0], 0.0, atol=1e-4)
     assert 12 < errors[0][2] / errors[1][2] < 20
+
+
+def test_simply_supported_beam_lumped_mass():
+    """Same closed form with the HRZ lumped mass: it underestimates the frequencies and converges
+    as h² (mode 3 on 20 elements: −0.29 %), so the tolerance is 0.5 % and the
+    error must shrink about four times when h is halved (3.5 to 4.5)."""
+    L = 10.0
+    exact = (np.arange(1, 4) * np.pi / L) ** 2 * np.sqrt(E * IV / M)
+    errors = []
+    for n in (20, 40):
+        a = beam(L, n, [0, 1, 2, 3], [1, 2], lumped_mass=True)
+        errors.append(frequencies_of(bridge_modes(a, 14), "vertical bending")[:3] / exact - 1)
+    assert np.all(errors[0] < 0)
+    np.testing.assert_allclose(errors[0], 0.0, atol=5e-3)
+    assert np.all((errors[0] / errors[1] > 3.5) & (errors[0] / errors[1] < 4.5))
 
 
 def test_cantilever_frequencies():
@@ -116,7 +138,22 @@ def test_three_span_continuous_beam_clapeyron():
     np.testing.assert_allclose(w, w_exact, rtol=0, atol=1e-6 * np.abs(w_exact).max())
 
 
-def arc_model(R, angle, n, **kw):
+def test_simply_supported_midspan_moment_from_end_forces():
+    """Uniform load q on a simply supported span: midspan sagging moment qL²/8, end shear qL/2
+    (statics). End forces K u minus the element's consistent loads are exact for the EB element,
+    tolerance 1e-9. Sign: local z up, so the sagging moment is −f[10] at node j and +f[4] at
+    node i (the internal moment about local y is hogging-positive)."""
+    L, n = 12.0, 10
+    a = beam(L, n, [0, 1, 2, 3], [1, 2])
+    u = static(a, gravity_load(a))
+    f = a.end_forces(u) - gravity_end_loads(a)
+    q = M * GRAV
+    assert -f[n // 2 - 1, 10] == pytest.approx(q * L**2 / 8, rel=1e-9)
+    assert f[n // 2, 4] == pytest.approx(q * L**2 / 8, rel=1e-9)
+    assert f[0, 2] == pytest.approx(q * L / 2, rel=1e-9)  # upward end force at the left support
+
+
+def arc_model(R, angle, n):
     th = np.linspace(0.0, angle, n + 1)
     nodes = np.c_[R * np.cos(th), R * np.sin(th), 0 * th]
     return nodes, np.c_[np.arange(n), np.arange(1, n + 1)]

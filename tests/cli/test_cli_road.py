@@ -35,9 +35,12 @@ def test_iri_json(tmp_path, capsys):
                                                 rel=1e-12)
 
 
-def test_profile_iso_class(tmp_path, capsys):
-    assert main(["profile", "--psd", "iso8608", "--iso-class", "B", "--length", "100"]) == 0
+def test_profile_iso_class_coherent_tracks(tmp_path, capsys):
+    out = tmp_path / "two.csv"
+    assert main(["profile", "--psd", "iso8608", "--iso-class", "B", "--length", "100",
+                 "--tracks", "coherent", "--track-spacing", "2.2", "--out", str(out)]) == 0
     assert "IRI =" in capsys.readouterr().out
+    assert read_profile_csv(out).n_tracks == 2
 
 
 @pytest.mark.parametrize(("args", "words"), [
@@ -46,6 +49,7 @@ def test_profile_iso_class(tmp_path, capsys):
     (["profile", "--psd", "fractal"], "--psd"),
     (["profile", "--psd", "iso8608"], "road_class"),
     (["profile", "--alpha", "-1"], "alpha"),
+    (["profile", "--tracks", "coherent"], "track_spacing"),
 ])
 def test_bad_profile_options_give_one_error_line(args, words, capsys):
     assert main(args) == 2

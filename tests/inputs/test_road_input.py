@@ -6,7 +6,7 @@ import pytest
 from bridgedyn.errors import InputError
 from bridgedyn.inputs.base import validate
 from bridgedyn.inputs.road import PAPER_ALPHA_READING, RoadInput
-from bridgedyn.road import HondaPSD, ISO8608PSD, TablePSD, iri_of_profile
+from bridgedyn.road import ISO8608PSD, HondaPSD, TablePSD, iri_of_profile
 
 
 def test_paper_road_defaults_and_calibration():
@@ -73,6 +73,8 @@ def test_measured_profile_csv(tmp_path):
     ({"n_terms": 3}, "road.n_terms", "10"),
     ({"psd": "iso8608", "profile_csv": "a.csv", "road_class": "A"}, "road.profile_csv", "not both"),
     ({"roughness": 1}, "road.roughness", "unknown key"),
+    ({"road_class": "C"}, "road.road_class", "psd = 'iso8608' only"),
+    ({"psd": "iso8608", "road_class": "C", "n": [0.1, 1.0]}, "road.n", "psd = 'table' only"),
 ])
 def test_bad_road_input_names_the_key_path(data, path, words):
     with pytest.raises(InputError) as err:

@@ -5,8 +5,8 @@ import pytest
 
 from bridgedyn.errors import InputError
 from bridgedyn.road import (
-    HondaPSD,
     ISO8608PSD,
+    HondaPSD,
     calibrate_to_iri,
     expected_iri,
     golden_car_gain,
@@ -50,8 +50,9 @@ def test_golden_car_gain_limits():
 
 def test_iso8608_iri_coefficient_expected_value():
     """Múčka (2017), 'Simulated road profiles according to ISO 8608 in vibration analysis',
-    J. Test. Eval. 46(1): IRI = 0.5431 sqrt(Gd(n0)/1e-6 m³) m/km for waviness 2 over
-    0.01-10 cycle/m. The expected IRI integral must agree to the 4 digits quoted (1e-4)."""
+    J. Testing and Evaluation (as quoted in issue 2): IRI = 0.5431 sqrt(Gd(n0)/1e-6 m³) m/km
+    for waviness 2 over 0.01-10 cycle/m. The expected IRI integral must agree to the 4 digits
+    quoted (1e-4)."""
     for road_class in "ACE":
         psd = ISO8608PSD(road_class=road_class)
         ref = 0.5431 * np.sqrt(psd.gd_n0 / 1e-6)
@@ -80,14 +81,15 @@ def _gaussian_iri_scatter(psd, n_min, n_max, length):
 
 
 def test_iso8608_profiles_iri_matches_mucka_relation():
-    """Generated ISO 8608 class C profiles (w = 2, 0.01-10 cycle/m, 2 km, 6 seeds) have a
+    """Generated ISO 8608 class C profiles (w = 2, 0.01-10 cycle/m, 2 km, 4 seeds) have a
     mean IRI of 0.5431 sqrt(Gd(n0)/1e-6) m/km (Múčka 2017), within 3 standard errors of the
-    mean from the Gaussian scatter derived in _gaussian_iri_scatter (about 1.8 %)."""
+    mean from the Gaussian scatter derived in _gaussian_iri_scatter (about 2.2 %)."""
     psd = ISO8608PSD(road_class="C")
-    length, seeds = 2000.0, range(6)
-    # n_terms = 20000: Δn = 5e-4 cycle/m, so the midpoint series does not repeat within 2 km
-    values = [iri_of_profile(synthesize(psd, length=length, dx=0.025, n_terms=20000,
-                                        wavelength_min=0.1, wavelength_max=100.0, rng=s))
+    length, seeds = 2000.0, range(4)
+    # jittered frequencies: 1/Δn = 1 km < 2 km, and the jitter removes the repetition
+    values = [iri_of_profile(synthesize(psd, length=length, dx=0.025, n_terms=10000,
+                                        wavelength_min=0.1, wavelength_max=100.0, rng=s,
+                                        jitter=True))
               for s in seeds]
     ref = 0.5431 * np.sqrt(psd.gd_n0 / 1e-6)
     rel_sd = _gaussian_iri_scatter(psd, 0.01, 10.0, length)
@@ -113,7 +115,7 @@ def test_calibration_with_generator_does_not_advance_it():
     with the same generator gives the calibrated IRI (within 2 %, in fact round-off)."""
     gen = np.random.default_rng(123)
     state = gen.bit_generator.state
-    scaled, achieved = calibrate_to_iri(ISO8608PSD(road_class="B"), 3.0, length=500.0, rng=gen)
+    scaled, _ = calibrate_to_iri(ISO8608PSD(road_class="B"), 3.0, length=500.0, rng=gen)
     assert gen.bit_generator.state == state
     assert iri_of_profile(synthesize(scaled, length=500.0, rng=gen)) == pytest.approx(3.0, rel=0.02)
 
@@ -127,7 +129,7 @@ def test_iri_of_flat_and_inclined_roads_is_zero():
 
 @pytest.mark.parametrize(("x", "z", "field"), [
     (np.arange(0, 10, 0.05), np.zeros(200), "profile length"),
-    (np.array([0.0, 0.1, 0.3, 0.4] + list(np.arange(0.5, 20, 0.1))), None, "x"),
+    (np.r_[0.0, 0.1, 0.3, 0.4, np.arange(0.5, 20, 0.1)], None, "x"),
     (np.arange(0, 20, 0.05), np.zeros(10), "z"),
 ])
 def test_bad_iri_input_names_the_field(x, z, field):

@@ -5,7 +5,7 @@ import pytest
 from scipy.integrate import quad
 
 from bridgedyn.errors import InputError
-from bridgedyn.road import ISO_CLASSES, HondaPSD, ISO8608PSD, TablePSD, band_variance
+from bridgedyn.road import ISO8608PSD, ISO_CLASSES, HondaPSD, TablePSD, band_variance
 
 
 @pytest.mark.parametrize("beta", [1.85, 2.03])

@@ -7,9 +7,9 @@ from scipy.stats import binom, chi2, norm
 
 from bridgedyn.errors import InputError
 from bridgedyn.road import (
+    ISO8608PSD,
     Coherence,
     HondaPSD,
-    ISO8608PSD,
     RoadProfile,
     TablePSD,
     estimate_psd,

@@ -77,13 +77,24 @@ def toy_run(scenario_dict: dict, speed_kmh: float, seed: int) -> dict:
         dt = 0.002
         t = np.arange(0.0, L / v + 1.0, dt)
         phase = rng.uniform(0, 2 * np.pi, 3)
-        rough = amp * sum(np.sin(2 * np.pi * f * t + p) for f, p in zip((1.5, 3.0, 7.0), phase))
+        rough = amp * sum(np.sin(2 * np.pi * f * t + p)
+                          for f, p in zip((1.5, 3.0, 7.0), phase, strict=True))
         p = np.where(t <= L / v, P * np.sin(np.pi * v * t / L) * (1 + rough), 0.0)
         u = Newmark([[m]], [[c]], [[k]], dt).run(p[None, :]).u[0]
         disp.append(float(u.max()))
         dafs.append(float(u.max() / (P / k)))
     return {"span_max_displacement": disp,
-            "span_max_positive_moment": [d * k * L / 4 for d, L in zip(disp, sc.bridge.span_lengths)],
+            "span_max_positive_moment": [d * k * L / 4 for d, L in
+                                         zip(disp, sc.bridge.span_lengths, strict=True)],
             "daf_displacement": dafs, "daf_moment": dafs,
             "converged": sc.road.iri_m_per_km < 8.0, "n_iterations": 1,
             "deviation_percent": None, "warnings": []}
+
+
+def toy_run_real_scenario(scenario_dict: dict, speed_kmh: float, seed: int) -> dict:
+    """The toy run on a real scenario dict (its span lengths and IRI), for CLI tests."""
+    spans = [s["length"] for s in scenario_dict.get("bridge", {}).get("spans", [])] or [30.0]
+    iri = scenario_dict.get("road", {}).get("iri_m_per_km") or 2.0
+    toy = {"road": {"iri_m_per_km": iri}, "bridge": {"span_lengths": spans},
+           "analysis": {"speeds_kmh": [speed_kmh]}}
+    return toy_run(toy, speed_kmh, seed)

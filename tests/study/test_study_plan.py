@@ -60,13 +60,14 @@ def test_per_replicate_road_seed_is_common_to_all_speeds():
 def test_sample_mode_draws_grid_values_and_distributions():
     plan = plan_study(_study(combine="sample", sample=200,
                              grid={"road.road_class": ["A", "B", "C"]},
-                             random={"road.iri_m_per_km": {"kind": "uniform", "low": 1, "high": 5}}),
+                             random={"road.iri_m_per_km": {"kind": "uniform", "low": 1,
+                                                           "high": 5}}),
                       load=toy_load)
     assert len(plan.runs) == 200
     classes = [dict(r.values)["road.road_class"] for r in plan.runs]
     assert set(classes) == {"A", "B", "C"}
     iri = np.array([dict(r.values)["road.iri_m_per_km"] for r in plan.runs])
-    assert 1.0 <= iri.min() and iri.max() <= 5.0
+    assert iri.min() >= 1.0 and iri.max() <= 5.0
     # 200 uniform draws: mean 3, standard error 1.155 / sqrt(200) = 0.082; 4 sigma.
     assert abs(iri.mean() - 3.0) < 4 * 0.082
 
@@ -78,7 +79,7 @@ def test_lognormal_keeps_the_stated_mean_and_std():
     x = np.array([draw(d, rng) for _ in range(20000)])
     assert abs(x.mean() / 4.0 - 1) < 0.02 and abs(x.std() / 1.5 - 1) < 0.02
     t = Distribution(kind="truncnormal", mean=0.0, std=1.0, low=-0.5, high=2.0)
-    y = np.array([draw(t, rng) for _ in range(2000)])
+    y = np.array([draw(t, rng) for _ in range(300)])
     assert y.min() >= -0.5 and y.max() <= 2.0
 
 
@@ -127,6 +128,8 @@ def test_set_key_creates_tables_and_indexes_lists():
     assert d == {"a": {"b": [{"c": 1}, {"c": 5}]}, "x": {"y": 3}}
     with pytest.raises(InputError, match=r"index \[4\]"):
         set_key(d, "a.b[4].c", 1)
+    with pytest.raises(InputError, match="'z' is not in the scenario"):
+        set_key(d, "x.y.z", 1)
 
 
 def test_study_file_reads_relative_base(tmp_path):

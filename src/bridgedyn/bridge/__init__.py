@@ -39,3 +39,27 @@ __all__ = [
     "static",
     "support_reactions",
 ]
+
+# Bridge builder (alignment, sections, materials, the deck-level model).
+from bridgedyn.bridge.alignment import Alignment, Segment  # noqa: E402
+from bridgedyn.bridge.builder import build_bridge  # noqa: E402
+from bridgedyn.bridge.material import Material, concrete, nbr6118_moduli  # noqa: E402
+from bridgedyn.bridge.model import BridgeModel, DeckPoint, SupportInfo  # noqa: E402
+from bridgedyn.bridge.section import Section, SpanSections, circle, haunch, rectangle  # noqa: E402
+
+__all__ += [
+    "Alignment",
+    "BridgeModel",
+    "DeckPoint",
+    "Material",
+    "Section",
+    "Segment",
+    "SpanSections",
+    "SupportInfo",
+    "build_bridge",
+    "circle",
+    "concrete",
+    "haunch",
+    "nbr6118_moduli",
+    "rectangle",
+]

@@ -24,6 +24,7 @@ import the input layer. Units: kN, m, s, t, rad, kPa.
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -119,7 +120,7 @@ def build_bridge(inp, *, prefix: str = "bridge") -> BridgeModel:
         if isinstance(inp.superelevation, list) else float(inp.superelevation)
     align = Alignment(segs, grade=inp.grade, superelevation=superelev)
     bounds = np.concatenate([[0.0], np.cumsum([s.length for s in inp.spans])])
-    spans = tuple((float(a), float(b)) for a, b in zip(bounds[:-1], bounds[1:], strict=True))
+    spans = tuple((float(a), float(b)) for a, b in itertools.pairwise(bounds))
 
     fb = _Frame()
     deck_nodes, deck_st, deck_span, deck_el, deck_el_st = [], [], [], [], []
@@ -198,7 +199,7 @@ def _add_supports(inp, fb: _Frame, align, laws, spans, support_deck, h):
     for k, sup in enumerate(inp.supports):
         s = spans[k][0] if k < len(spans) else spans[-1][1]
         frame = align.frame(s)[0]
-        ex, ey, ez = frame
+        ey, ez = frame[1], frame[2]
         # Deck node(s) resting here with the depth from the deck axis to their bearings.
         if sup.joint:
             sides = [("behind", support_deck[k][0], _bearing_depth(sup, laws, k - 1, 1.0)),

@@ -167,7 +167,10 @@ class FrameModel:
             else:
                 _check_finite(name, arr, low=0.0, strict=name in _POSITIVE)
             put(name, arr)
-        orient = np.broadcast_to(np.asarray(self.orientation, dtype=float), (n_el, 3)).copy()
+        orient = np.asarray(self.orientation, dtype=float)
+        if orient.shape not in ((3,), (n_el, 3)):
+            raise InputError("orientation", orient.shape, f"must have shape (3,) or ({n_el}, 3)")
+        orient = np.broadcast_to(orient, (n_el, 3)).copy()
         _check_finite("orientation", orient)
         put("orientation", orient)
         d = nodes[elements[:, 1]] - nodes[elements[:, 0]]
@@ -329,6 +332,29 @@ class Assembly:
         e = self._element(element)
         u_loc = el.transformation(self.rotations[e]) @ (self.T[self.element_dofs[e]] @ u_free)
         return self.k_local[e] @ u_loc
+
+    def end_forces(self, u_free) -> np.ndarray:
+        """Local end forces of all elements at once (vectorised ``element_end_forces``).
+
+        Forces act on the element at its ends, local axes. The section force at
+        node j is +f[6:], at node i −f[:6]; with local z up the internal moment
+        about local y is hogging-positive, so the sagging moment is −f[10] at
+        node j and +f[4] at node i (after subtracting element loads).
+
+        Parameters
+        ----------
+        u_free : ndarray (n_free,) or (n_free, k)
+
+        Returns
+        -------
+        ndarray (n_el, 12) or (n_el, 12, k) [kN, kN·m]
+        """
+        u = np.asarray(self.T @ np.asarray(u_free, dtype=float))
+        u_el = u[self.element_dofs]  # (n_el, 12[, k])
+        u_el = u_el.reshape(u_el.shape[0], 4, 3, -1)
+        u_loc = np.einsum("eij,ebjk->ebik", self.rotations, u_el).reshape(u_el.shape[0], 12, -1)
+        f = np.einsum("eij,ejk->eik", self.k_local, u_loc)
+        return f[..., 0] if np.ndim(u_free) == 1 else f
 
     def total_mass(self, direction: int | str) -> float:
         """Total mass [t] moving with a unit rigid translation along global X, Y or Z.

@@ -182,15 +182,14 @@ class BridgeModel:
         k = self.span_of(s)
         a, b = self.spans[k]
         frame = self.alignment.frame(s)[0]
+        ys = self.span_sections[k].at((s - a) / (b - a)).centroid_height
         return DeckPoint(station=s, position=self.alignment.position(s)[0], tangent=frame[0],
                          lateral=frame[1], vertical=frame[2],
                          superelevation=float(self.alignment.superelevation_angle(s)[0]),
-                         radius=float(self.alignment.radius(s)[0]),
-                         centroid_height=self.span_sections[k].at((s - a) / (b - a)).centroid_height,
-                         span=k)
+                         radius=float(self.alignment.radius(s)[0]), centroid_height=ys, span=k)
 
     def _deck_element_at(self, station: float) -> tuple[int, float]:
-        """Position in ``deck_elements`` of the element under ``station`` and the distance from its node i."""
+        """Index in ``deck_elements`` of the element under ``station``, distance from its node i."""
         s = self._check_station(station)
         k = self.span_of(s)
         st = self.deck_element_stations
@@ -198,7 +197,8 @@ class BridgeModel:
         j = in_span[np.clip(np.searchsorted(st[in_span, 0], s, side="right") - 1, 0,
                             in_span.size - 1)]
         frac = (s - st[j, 0]) / (st[j, 1] - st[j, 0])
-        return int(j), float(np.clip(frac, 0.0, 1.0)) * float(self.frame.lengths[self.deck_elements[j]])
+        length = float(self.frame.lengths[self.deck_elements[j]])
+        return int(j), float(np.clip(frac, 0.0, 1.0)) * length
 
     @property
     def _element_span(self) -> np.ndarray:
@@ -378,7 +378,7 @@ class BridgeModel:
             about the deck axis point at the support.
         """
         u = self.assembly.T @ np.asarray(u_free, dtype=float)
-        u = u.reshape((self.frame.n_nodes, 6) + u.shape[1:])
+        u = u.reshape((self.frame.n_nodes, 6, *u.shape[1:]))
         B = connector_kinematics(self.frame)
         out = []
         for sup in self.supports:

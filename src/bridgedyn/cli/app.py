@@ -25,6 +25,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "bridgedyn.cli.modes",
     "bridgedyn.cli.study",
     "bridgedyn.cli.run",
+    "bridgedyn.cli.bridge",
 )
 
 

@@ -12,8 +12,8 @@ import typer
 from bridgedyn.cli.app import app
 from bridgedyn.errors import InputError
 from bridgedyn.inputs.base import validate
-from bridgedyn.inputs.road import RoadInput
-from bridgedyn.road.iri import iri_of_profile
+from bridgedyn.inputs.road import PAPER_ALPHA_READING, RoadInput
+from bridgedyn.road.iri import BASE_LENGTH, LEAD_IN, iri_of_profile
 from bridgedyn.road.measured import estimate_psd, read_profile_csv, resample, write_profile_csv
 from bridgedyn.road.profile import RoadProfile
 from bridgedyn.road.psd import RoadPSD
@@ -57,22 +57,29 @@ def profile(
     beta: Annotated[float, typer.Option(help="Honda beta: 2.03 asphalt, 1.85 concrete.")] = 1.85,
     alpha_reading: Annotated[str, typer.Option(
         help="How alpha is read: two-sided-radians (paper default) or two-sided-cycles.")
-    ] = "two-sided-radians",
+    ] = PAPER_ALPHA_READING,
     iso_class: Annotated[str | None, typer.Option(help="ISO 8608 class A-H.")] = None,
     iri: Annotated[float | None, typer.Option(
-        "--iri", help="Target IRI [m/km]: scale the PSD to it (paper: 4.10).")] = None,
-    length: Annotated[float, typer.Option(help="Profile length [m].")] = 1000.0,
-    dx: Annotated[float, typer.Option(help="Station spacing [m].")] = 0.05,
-    wavelength_min: Annotated[float, typer.Option(help="Shortest wavelength [m].")] = 0.5,
-    wavelength_max: Annotated[float, typer.Option(help="Longest wavelength [m].")] = 50.0,
+        "--iri", help="Target IRI in m/km: scale the PSD to it (paper: 4.10).")] = None,
+    length: Annotated[float, typer.Option(help="Profile length (m).")] = 1000.0,
+    dx: Annotated[float, typer.Option(help="Station spacing (m).")] = 0.05,
+    wavelength_min: Annotated[float, typer.Option(help="Shortest wavelength (m).")] = 0.5,
+    wavelength_max: Annotated[float, typer.Option(help="Longest wavelength (m).")] = 50.0,
     n_terms: Annotated[int, typer.Option(help="Number of cosines.")] = 2000,
+    tracks: Annotated[str, typer.Option(
+        help="Wheel tracks: identical (the paper) or coherent (isotropic coherence).")
+    ] = "identical",
+    track_spacing: Annotated[float | None, typer.Option(
+        help="Distance between the wheel tracks (m), for --tracks coherent.")] = None,
     seed: Annotated[int, typer.Option(help="Random seed (>= 0).")] = 0,
     out: Annotated[Path | None, typer.Option(help="Write the profile to this CSV file.")] = None,
     plot: Annotated[Path | None, typer.Option(help="Write a PNG of the profile and PSD.")] = None,
 ) -> None:
     """Generate a random road profile (sum of cosines), print its IRI, write CSV and PNG."""
     data: dict = {"psd": psd, "wavelength_min": wavelength_min, "wavelength_max": wavelength_max,
-                  "n_terms": n_terms, "dx": dx}
+                  "n_terms": n_terms, "dx": dx, "tracks": tracks}
+    if track_spacing is not None:
+        data["track_spacing"] = track_spacing
     if psd == "honda":
         data.update(alpha=alpha, beta=beta, alpha_reading=alpha_reading)
     elif psd == "iso8608":
@@ -87,8 +94,11 @@ def profile(
     if seed < 0:
         raise InputError("--seed", seed, "must be an integer >= 0")
     prof = road.build_profile(length=length, rng=seed)
-    value = iri_of_profile(prof, 0) if prof.length > 11.25 else float("nan")
-    typer.echo(f"IRI = {value:.3f} m/km ({prof.length:g} m, dx = {road.dx:g} m, seed {seed})")
+    if prof.length > LEAD_IN + BASE_LENGTH:
+        value = iri_of_profile(prof, 0)
+        typer.echo(f"IRI = {value:.3f} m/km ({prof.length:g} m, dx = {road.dx:g} m, seed {seed})")
+    else:
+        typer.echo(f"IRI not computed: the profile is shorter than {LEAD_IN + BASE_LENGTH:g} m")
     if out is not None:
         write_profile_csv(prof, out)
         typer.echo(f"profile written to {out}")
@@ -100,13 +110,14 @@ def profile(
 
 @app.command("iri")
 def iri_command(
-    file: Annotated[Path, typer.Argument(help="Profile CSV: station [m], elevation [m][, track 2].")],
+    file: Annotated[Path, typer.Argument(
+        help="Profile CSV: station, elevation and optionally a second track, all in m.")],
     json_out: Annotated[bool, typer.Option("--json", help="Print one JSON object.")] = False,
     track: Annotated[int, typer.Option(help="Track (elevation column) to use, from 0.")] = 0,
     dx: Annotated[float | None, typer.Option(
-        help="Resample at this spacing [m] first (needed for non-uniform stations).")] = None,
+        help="Resample at this spacing (m) first; needed for non-uniform stations.")] = None,
 ) -> None:
-    """Print the International Roughness Index [m/km] of a profile file (Golden Car, ASTM E1926)."""
+    """Print the International Roughness Index (m/km) of a profile file (Golden Car, ASTM E1926)."""
     prof = read_profile_csv(file)
     if dx is not None:
         prof = resample(prof, dx)

@@ -164,3 +164,135 @@ class DeckContact:
         r1, b1 = self.operator(hi)
         r0, b0 = self.operator(lo)
         return np.concatenate([r1, r0]), np.vstack([b1, -b0]) / h
+
+
+@dataclass(frozen=True)
+class VehicleEntry:
+    """One vehicle of a coupled run: which vehicle, where and when.
+
+    Attributes
+    ----------
+    vehicle : RoadVehicle
+    lane_offset : float
+        Lateral offset of the vehicle axis from the deck axis [m], deck e_y (left +).
+    direction : {"forward", "reverse"}
+        Towards increasing or decreasing station.
+    delay : float
+        Time [s] after the run's start at which this vehicle is where the
+        first vehicle is at t = 0 (``approach_length`` before its entry end);
+        >= 0.
+    speed : float or None
+        [m/s]; None = the run's speed.
+    """
+
+    vehicle: object
+    lane_offset: float = 0.0
+    direction: str = "forward"
+    delay: float = 0.0
+    speed: float | None = None
+
+
+@dataclass(frozen=True)
+class Traffic:
+    """The paths of all vehicles on one time grid.
+
+    Attributes
+    ----------
+    entries : tuple of VehicleEntry
+    paths : tuple of VehiclePath
+        Each vehicle's own path (its own time origin).
+    t : ndarray (n_t,)
+        The common time [s].
+    cm_station : ndarray (n_vehicles, n_t)
+    wheel_slices : tuple of slice
+        The rows of each vehicle's wheels in the stacked wheel arrays.
+    station, lateral, on_deck : ndarray (n_wheels, n_t)
+    """
+
+    entries: tuple[VehicleEntry, ...]
+    paths: tuple
+    t: np.ndarray
+    cm_station: np.ndarray
+    wheel_slices: tuple[slice, ...]
+    station: np.ndarray
+    lateral: np.ndarray
+    on_deck: np.ndarray
+
+
+def _key(single: bool, k: int, name: str) -> str:
+    return f"analysis.{name}" if single else f"traffic[{k}].{name}"
+
+
+def build_traffic(entries: tuple[VehicleEntry, ...], *, dt: float, deck_length: float,
+                  entry_station: float | None = None, approach_length: float = 0.0,
+                  deck_width: float | None = None, default_speed: float) -> Traffic:
+    """Stack the vehicles' paths on one time grid and check them.
+
+    Raises
+    ------
+    InputError
+        A wheel outside the deck width (``traffic[k].lane_offset``, or
+        ``analysis.lane_offset`` for a single vehicle), two vehicles overlapping
+        in the same lane at any time (``traffic[k].delay``), a negative delay.
+    """
+    from bridgedyn.coupling.path import VehiclePath
+
+    single = len(entries) == 1
+    paths, cms, sts, lats, slices = [], [], [], [], []
+    n_t = 0
+    row = 0
+    for k, e in enumerate(entries):
+        if not (np.isfinite(e.delay) and e.delay >= 0.0):
+            raise InputError(_key(single, k, "delay"), e.delay, "a time >= 0 s")
+        v = default_speed if e.speed is None else e.speed
+        veh = e.vehicle
+        p = VehiclePath(speed=v, dt=dt, deck_length=deck_length, wheel_x=veh.wheel_x,
+                        wheel_y=veh.wheel_y, lane_offset=e.lane_offset, direction=e.direction,
+                        entry_station=entry_station, approach_length=approach_length)
+        if deck_width is not None:
+            lat = p.wheel_lateral
+            worst = int(np.argmax(np.abs(lat)))
+            if abs(lat[worst]) > 0.5 * deck_width:
+                raise InputError(_key(single, k, "lane_offset"), e.lane_offset,
+                                 f"puts wheel {worst + 1} at {lat[worst]:.3g} m from the deck "
+                                 f"axis, outside the deck (half width {0.5 * deck_width:g} m)")
+        paths.append(p)
+        n_t = max(n_t, int(round(e.delay / dt)) + p.n_t)
+        slices.append(slice(row, row + veh.n_wheels))
+        row += veh.n_wheels
+    t = np.arange(n_t) * dt
+    for e, p in zip(entries, paths, strict=True):
+        cm = p.cm_station[0] + p.sign * p.speed * (t - e.delay)
+        cms.append(cm)
+        sts.append(cm[None, :] + p.sign * p.wheel_x[:, None])
+        lats.append(np.repeat(p.wheel_lateral[:, None], n_t, axis=1))
+    station = np.vstack(sts)
+    _check_overlap(entries, paths, np.vstack(cms), single)
+    return Traffic(entries=tuple(entries), paths=tuple(paths), t=t, cm_station=np.vstack(cms),
+                   wheel_slices=tuple(slices), station=station, lateral=np.vstack(lats),
+                   on_deck=(station >= 0.0) & (station <= deck_length))
+
+
+def _check_overlap(entries, paths, cms: np.ndarray, single: bool) -> None:
+    """Two vehicles whose plan footprints (wheel box + 0.5 m) intersect at any time."""
+    if single:
+        return
+    margin = 0.5
+    for k in range(1, len(entries)):
+        for j in range(k):
+            pj, pk = paths[j], paths[k]
+            wj = np.abs(pj.wheel_lateral - pj.lane_offset).max() + margin
+            wk = np.abs(pk.wheel_lateral - pk.lane_offset).max() + margin
+            if abs(pj.lane_offset - pk.lane_offset) >= wj + wk:
+                continue
+            # longitudinal extents (station intervals) of both vehicles at every time
+            ej = pj.sign * np.array([pj.wheel_x.min(), pj.wheel_x.max()])
+            ek = pk.sign * np.array([pk.wheel_x.min(), pk.wheel_x.max()])
+            lo_j, hi_j = cms[j] + ej.min() - margin, cms[j] + ej.max() + margin
+            lo_k, hi_k = cms[k] + ek.min() - margin, cms[k] + ek.max() + margin
+            hit = np.flatnonzero((lo_j < hi_k) & (lo_k < hi_j))
+            if hit.size:
+                raise InputError(f"traffic[{k}].delay", entries[k].delay,
+                                 f"vehicle {k} overlaps vehicle {j} in the same lane at "
+                                 f"t = {hit[0] * pj.dt:.3g} s; increase the delay or change "
+                                 "the lane")

@@ -51,7 +51,14 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from bridgedyn.coupling.contact import DeckContact
+from bridgedyn.coupling.contact import (
+    DeckContact,
+    Traffic,
+    VehicleEntry,
+    WheelKinematics,
+    build_traffic,
+)
+from bridgedyn.coupling.results import IterationRecord, SpeedRun
 from bridgedyn.errors import InputError
 
 
@@ -227,8 +234,8 @@ class CoupledHistory:
     ----------
     t : ndarray (n_t,)
         Time [s].
-    outputs : ndarray (n_out, n_t)
-        ``O @ u`` at each step for the output operator given.
+    outputs : ndarray (n_hist, n_t)
+        ``(O @ u)[history_rows]`` at each step.
     vehicle : ndarray (n_v, n_t)
         Vehicle DOFs from static equilibrium [m, rad].
     contact_forces : ndarray (n_wheels, n_t)
@@ -241,6 +248,8 @@ class CoupledHistory:
         [kN·m], when requested.
     n_solves : int
         Number of solves with the factorised bridge matrix (cost indicator).
+    maximum, minimum : ndarray (n_out,)
+        Envelopes over time of every output ``O @ u``.
     """
 
     t: np.ndarray
@@ -251,6 +260,8 @@ class CoupledHistory:
     energy: np.ndarray | None
     work: np.ndarray | None
     n_solves: int
+    maximum: np.ndarray
+    minimum: np.ndarray
 
 
 def _coefficients(dt: float, beta: float, gamma: float) -> tuple[float, ...]:
@@ -266,6 +277,7 @@ def integrate_coupled(
     contact: DeckContact,
     *,
     output_operator=None,
+    history_rows: np.ndarray | None = None,
     beta: float = 0.25,
     gamma: float = 0.5,
     convective: bool = True,
@@ -282,7 +294,10 @@ def integrate_coupled(
     contact : DeckContact
         Wheel kinematics, road under the wheels and the contact operators.
     output_operator : sparse or ndarray (n_out, n_free), optional
-        Bridge quantities recorded at each step (``O @ u``); none by default.
+        Bridge quantities ``O @ u`` evaluated at each step: their envelopes
+        (max, min over time) are kept; none by default.
+    history_rows : ndarray of int, optional
+        Rows of ``output_operator`` whose whole histories are kept (default all).
     beta, gamma : float
         Newmark parameters (average acceleration by default).
     convective : bool
@@ -351,7 +366,9 @@ def integrate_coupled(
     F, w, delta = contact_force(geo, 0, u, x, ud, xd)
     udd = bridge.initial_solve(bridge_load(0, geo[0], geo[1], F))
     xdd = sla.lu_solve(sla.lu_factor(vb.M), D.T @ (F - P))
-    out = np.empty((n_out, n_t))
+    keep = np.arange(n_out) if history_rows is None else np.asarray(history_rows, dtype=int)
+    out = np.empty((keep.size, n_t))
+    o_max, o_min = np.full(n_out, -np.inf), np.full(n_out, np.inf)
     X = np.empty((nv, n_t))
     Fh = np.empty((n_w, n_t))
     Wh = np.empty((n_w, n_t))
@@ -360,7 +377,10 @@ def integrate_coupled(
 
     def record(i, u, x, F, w, delta, ud, xd):
         if n_out:
-            out[:, i] = O @ u
+            y = O @ u
+            out[:, i] = y[keep]
+            np.maximum(o_max, y, out=o_max)
+            np.minimum(o_min, y, out=o_min)
         X[:, i], Fh[:, i], Wh[:, i] = x, F, w
         if energy:
             E[i] = _energy(bridge, vb, Kv0, u, ud, x, xd, delta, kin.road[:, i], w)
@@ -409,7 +429,8 @@ def integrate_coupled(
         F, w, delta, geo = F1, w1, delta1, geo_new
         record(i, u, x, F, w, delta, ud, xd)
     return CoupledHistory(t=kin.t, outputs=out, vehicle=X, contact_forces=Fh,
-                          deck_under_wheels=Wh, energy=E, work=Wk, n_solves=bridge.n_solves)
+                          deck_under_wheels=Wh, energy=E, work=Wk, n_solves=bridge.n_solves,
+                          maximum=o_max, minimum=o_min)
 
 
 def _reduce_load(bridge, f_free: np.ndarray) -> np.ndarray:
@@ -430,5 +451,264 @@ def _energy(bridge, vb: VehicleBlock, Kv0, u, ud, x, xd, delta, r, w) -> float:
     return float(kin_e + strain + vb.P @ (w + r))
 
 
-__all__ = ["CoupledHistory", "DirectBridge", "ModalBridge", "VehicleBlock",
-           "integrate_coupled"]
+
+
+# ------------------------------------------------------------------ the speed run
+def _road(profile, traffic: Traffic, approach: str) -> tuple[np.ndarray, np.ndarray]:
+    """Road elevation r and its rate ṙ = ± v dr/ds under every wheel (n_wheels, n_t)."""
+    r = np.zeros(traffic.station.shape)
+    rd = np.zeros(traffic.station.shape)
+    for e, p, sl in zip(traffic.entries, traffic.paths, traffic.wheel_slices, strict=True):
+        for w, row in enumerate(range(sl.start, sl.stop)):
+            track = 0 if (p.wheel_y[w] >= 0.0 or profile.n_tracks == 1) else 1
+            s = traffic.station[row]
+            r[row] = profile.elevation_at(s, track, outside=0.0)
+            rd[row] = p.sign * p.speed * profile.slope_at(s, track, outside=0.0)
+    if approach == "smooth":
+        r[~traffic.on_deck] = 0.0
+        rd[~traffic.on_deck] = 0.0
+    return r, rd
+
+
+def _entries(vehicles, lane_offset: float, direction: str) -> tuple[VehicleEntry, ...]:
+    if isinstance(vehicles, VehicleEntry):
+        return (vehicles,)
+    if hasattr(vehicles, "matrices"):
+        return (VehicleEntry(vehicles, lane_offset=lane_offset, direction=direction),)
+    out = tuple(v if isinstance(v, VehicleEntry) else
+                VehicleEntry(v, lane_offset=lane_offset, direction=direction) for v in vehicles)
+    if not out:
+        raise InputError("traffic", vehicles, "at least one vehicle")
+    return out
+
+
+def _external_loads(bridge, ops, traffic: Traffic, opt) -> sp.csc_matrix | None:
+    """The loads the vertical contact does not carry: centrifugal force, transport to the centroid.
+
+    :func:`bridgedyn.coupling.moving_load.wheel_deck_forces` of the static
+    wheel loads, minus the vertical force and its lateral-offset moment that
+    the contact applies, i.e. the centrifugal force with its moment and the
+    superelevation terms of the static loads (zero on a straight flat deck).
+    """
+    from bridgedyn.coupling.moving_load import wheel_deck_forces
+
+    total = None
+    for e, p, sl in zip(traffic.entries, traffic.paths, traffic.wheel_slices, strict=True):
+        veh = e.vehicle
+        st = traffic.station[sl]
+        path = _ShiftedPath(p, st, traffic.on_deck[sl])
+        P = np.repeat(np.asarray(veh.static_wheel_loads(), float)[:, None], st.shape[1], axis=1)
+        g = wheel_deck_forces(veh, P, path, ops.geometry(st), centrifugal=opt.centrifugal_mass)
+        g[:, 2] += P * path.wheels_on_deck
+        g[:, 3] += P * p.wheel_lateral[:, None] * path.wheels_on_deck
+        if not np.any(np.abs(g) > 1e-9 * max(1.0, float(P.max()))):
+            continue
+        for w in range(st.shape[0]):
+            Fw = ops.at(st[w], "consistent").load(g[w])
+            total = Fw if total is None else total + Fw
+    return None if total is None else total.tocsc()
+
+
+class _ShiftedPath:
+    """A VehiclePath seen on the common time grid of the traffic (the time-dependent
+    attributes are replaced; everything else is the path's own)."""
+
+    def __init__(self, path, stations, on_deck, cm_station=None, deck_length=None) -> None:
+        self._path = path
+        self.wheel_stations, self.wheels_on_deck = stations, on_deck
+        if cm_station is not None:
+            self.cm_station = cm_station
+            self.cm_on_deck = (cm_station >= 0.0) & (cm_station <= deck_length)
+            self.n_t = cm_station.size
+
+    def __getattr__(self, name):
+        return getattr(self._path, name)
+
+
+def run_coupled(bridge, vehicles, profile, *, speed: float, lane_offset: float = 0.0,
+                direction: str = "forward", entry_station: float | None = None,
+                approach_length: float = 0.0, approach: str = "smooth", options=None,
+                progress: Callable[..., None] | None = None, convective: bool = True,
+                deck_width: float | None = None) -> SpeedRun:
+    """The fully coupled vehicle-bridge run at one speed, as a :class:`SpeedRun`.
+
+    Same inputs and result type as :func:`bridgedyn.coupling.iteration.run_iterative`
+    (``method="coupled"``, one record: ``iterations[0]``), so the three
+    methods tabulate alike.
+
+    Parameters
+    ----------
+    bridge : BridgeModel
+    vehicles : RoadVehicle, VehicleEntry or sequence of them
+        One vehicle (on the path given by ``lane_offset`` and ``direction``)
+        or several, each with its own lane, direction, delay and speed.
+    profile : RoadProfile
+        Road elevation along the stations (track 0 under left wheels, 1 right).
+    speed : float
+        [m/s] (of every vehicle that does not give its own).
+    lane_offset, direction, entry_station, approach_length, approach :
+        The path, as for ``run_iterative``.
+    options : IterationOptions, optional
+        Used fields: ``integrator`` ("newmark" or "modal": the retained
+        ``n_modes``, no static correction), ``n_modes``, ``beta``/``gamma``
+        (``alpha`` must be 0), ``dt``, ``load_mode`` ("node" = the deck node
+        nearest each wheel, otherwise the element's shape functions),
+        ``start_from``, ``history_stations``, ``centrifugal_mass``,
+        ``points_per_period``.
+    progress : callable, optional
+        Called as ``progress(1, None)`` when done.
+    convective : bool
+        Include v ∂w/∂s in the tyre-damper velocity.
+    deck_width : float, optional
+        Deck width [m] for the lane check; default ``bridge.deck_width`` if
+        the model has one, else no check.
+
+    Returns
+    -------
+    SpeedRun
+        ``iterations[0].contact_forces`` has the wheels of all vehicles
+        (vehicle after vehicle); ``condensed`` and ``deck_forces`` are those
+        of the first vehicle; the crawl (for the DAF) is that of the first
+        vehicle, with the wheels at their own positions.
+    """
+    from bridgedyn.coupling.crawl import run_crawl
+    from bridgedyn.coupling.deviation import force_spectrum
+    from bridgedyn.coupling.iteration import IterationOptions, _wavelength_min
+    from bridgedyn.coupling.moving_load import condensed_deck_forces
+    from bridgedyn.coupling.setup import bridge_cache
+    from bridgedyn.coupling.time_step import check_time_step, choose_time_step
+    from bridgedyn.units import ms_to_kmh
+    from bridgedyn.vehicle import condense_to_centre, vehicle_modes
+
+    opt = options if options is not None else IterationOptions()
+    if not (speed > 0.0 and np.isfinite(speed)):
+        raise InputError("analysis.speed", speed, "a finite speed > 0 m/s")
+    if approach not in ("smooth", "rough"):
+        raise InputError("analysis.approach", approach, "'smooth' or 'rough'")
+    if opt.alpha != 0.0:
+        raise InputError("analysis.newmark.alpha", opt.alpha,
+                         "the coupled solver uses Newmark's rule: alpha must be 0")
+    entries = _entries(vehicles, lane_offset, direction)
+    cache = bridge_cache(bridge)
+    ops = cache.operators
+    modes = cache.modes(opt.n_modes)
+    warn: list[str] = []
+    lam_min = _wavelength_min(profile)
+    f_veh = max(float(np.max(vehicle_modes(e.vehicle).frequencies_hz)) for e in entries)
+    f_br = float(np.max(modes.frequencies_hz))
+    v_max = max(speed if e.speed is None else e.speed for e in entries)
+    if opt.dt is None:
+        dt, _ = choose_time_step(f_veh, f_br, v_max, lam_min,
+                                 points_per_period=opt.points_per_period)
+    else:
+        dt = opt.dt
+        warn += check_time_step(dt, f_veh, f_br, v_max, lam_min)
+    width = deck_width if deck_width is not None else getattr(bridge, "deck_width", None)
+    traffic = build_traffic(entries, dt=dt, deck_length=bridge.deck_length,
+                            entry_station=entry_station, approach_length=approach_length,
+                            deck_width=width, default_speed=speed)
+    r, rd = _road(profile, traffic, approach)
+    kin = WheelKinematics(t=traffic.t, station=traffic.station, lateral=traffic.lateral,
+                          on_deck=traffic.on_deck, road=r, road_rate=rd)
+    contact = DeckContact(bridge, kin, "node" if opt.load_mode == "node" else "consistent")
+    hist = opt.history_stations if opt.history_stations is not None \
+        else tuple(0.5 * (a + b) for a, b in bridge.spans)
+    outputs = cache.outputs(tuple(hist))
+    C, a0, a1 = bridge.rayleigh(cache.modes(max(bridge.damping_modes)))
+    asm = bridge.assembly
+    if opt.integrator == "modal":
+        rep = ModalBridge(modes.phi, modes.omega, rayleigh=(a0, a1))
+    elif opt.integrator == "newmark":
+        rep = DirectBridge(asm.M, C, asm.K)
+    else:
+        raise InputError("analysis.integrator", opt.integrator, "'newmark' or 'modal'")
+    ext = _external_loads(bridge, ops, traffic, opt)
+    external = None
+    if ext is not None:
+        ptr, idx, val = ext.indptr, ext.indices, ext.data
+
+        def external(i: int) -> np.ndarray:
+            f = np.zeros(asm.n_free)
+            f[idx[ptr[i]:ptr[i + 1]]] = val[ptr[i]:ptr[i + 1]]
+            return f
+
+    beta = 0.25 if opt.beta is None else opt.beta
+    gamma = 0.5 if opt.gamma is None else opt.gamma
+    h = integrate_coupled(rep, VehicleBlock.of([e.vehicle for e in entries]), contact,
+                          output_operator=outputs.operator, history_rows=outputs.history_rows,
+                          beta=beta, gamma=gamma, convective=convective, external=external)
+    maximum, minimum, history = h.maximum, h.minimum, h.outputs
+    if opt.start_from == "self-weight":
+        sw = outputs.operator @ cache.self_weight_state() + outputs.self_weight_correction
+        maximum, minimum = maximum + sw, minimum + sw
+        history = history + sw[outputs.history_rows][:, None]
+    env = outputs.envelopes(maximum, minimum, len(bridge.spans))
+    if np.any(h.contact_forces < 0.0):
+        w = np.flatnonzero((h.contact_forces < 0.0).any(axis=1))
+        warn.append(f"wheel lift-off (negative contact force) at wheel(s) {(w + 1).tolist()}: "
+                    "the linear contact model pulls the wheel down; results are not reliable")
+    first, p0, sl0 = entries[0].vehicle, traffic.paths[0], traffic.wheel_slices[0]
+    forces0 = h.contact_forces[sl0]
+    view = _ShiftedPath(p0, traffic.station[sl0], traffic.on_deck[sl0], traffic.cm_station[0],
+                        bridge.deck_length)
+    geo = ops.geometry(traffic.cm_station[0])
+    deck_forces = condensed_deck_forces(first, forces0, view, geo,
+                                        centrifugal=opt.centrifugal_mass)
+    on = view.cm_on_deck
+    fr, amp = force_spectrum(deck_forces[2, on] if on.sum() > 1 else deck_forces[2], dt)
+    record = IterationRecord(
+        index=1, deviation_percent=None, road_under_wheels=r + h.deck_under_wheels,
+        contact_forces=h.contact_forces, condensed=condense_to_centre(first, forces0),
+        deck_forces=deck_forces, spectrum_frequency_hz=fr, spectrum_amplitude=amp,
+        histories=outputs.histories(history), span_max_displacement=env[0],
+        span_max_positive_moment=env[1], span_min_moment=env[2], span_max_torsion=env[3])
+    crawl = run_crawl(bridge, first, lane_offset=entries[0].lane_offset,
+                      direction=entries[0].direction, entry_station=entry_station,
+                      load_mode="wheels", history_stations=hist)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        daf_d = np.where(crawl.span_max_displacement > 0,
+                         env[0] / crawl.span_max_displacement, np.nan)
+        daf_m = np.where(crawl.span_max_positive_moment > 0,
+                         env[1] / crawl.span_max_positive_moment, np.nan)
+    if len(entries) > 1:
+        warn.append("several vehicles: the DAF divides by the crawl of the first vehicle alone")
+    if progress is not None:
+        progress(1, None)
+    return SpeedRun(
+        speed_kmh=ms_to_kmh(speed), speed=float(speed), dt=float(dt), t=traffic.t,
+        cm_station=traffic.cm_station[0], wheel_stations=traffic.station, iterations=(record,),
+        converged=True, warnings=tuple(warn),
+        crawl_span_max_displacement=crawl.span_max_displacement,
+        crawl_span_max_positive_moment=crawl.span_max_positive_moment,
+        daf_displacement=daf_d, daf_moment=daf_m, method="coupled",
+        lane_offset=float(entries[0].lane_offset),
+        load_mode="node" if opt.load_mode == "node" else "wheels", integrator=opt.integrator)
+
+
+#: The analysis methods by their scenario name (``analysis.method``).
+METHOD_NAMES = ("moving-force", "iterative", "coupled")
+
+
+def method_runner(method: str) -> Callable[..., SpeedRun]:
+    """The run function of an analysis method: ``f(bridge, vehicle, profile, *, speed, ...)``.
+
+    Raises
+    ------
+    InputError
+        ``analysis.method`` not one of :data:`METHOD_NAMES` (with the closest name).
+    """
+    import difflib
+
+    from bridgedyn.coupling import iteration
+
+    runners = {"moving-force": iteration.run_moving_force, "iterative": iteration.run_iterative,
+               "coupled": run_coupled}
+    if method not in runners:
+        close = difflib.get_close_matches(str(method), METHOD_NAMES, n=1)
+        hint = f" (did you mean {close[0]!r}?)" if close else ""
+        raise InputError("analysis.method", method, f"one of {', '.join(METHOD_NAMES)}{hint}")
+    return runners[method]
+
+
+__all__ = ["METHOD_NAMES", "CoupledHistory", "DirectBridge", "ModalBridge", "VehicleBlock",
+           "VehicleEntry", "integrate_coupled", "method_runner", "run_coupled"]

@@ -223,6 +223,22 @@ class DeckOperators:
         ops = [self.bridge.section_force_operator(float(s)) for s in np.atleast_1d(stations)]
         return sp.vstack(ops).tocsr()
 
+    def node_motion(self) -> sp.csr_matrix:
+        """Motion of every deck node, (6 n_deck, n_free): [ux, uy, uz, rx, ry, rz] in the
+        deck frame at the node's station (rows 6 i .. 6 i + 5 for ``deck_nodes[i]``)."""
+        b = self.bridge
+        R = b.alignment.frame(np.asarray(b.deck_stations, dtype=float))
+        P = _blockdiag_rt(R)
+        rr, cc, vv = [], [], []
+        for i, nd in enumerate(b.deck_nodes):
+            cols, Tb = self._node_pieces(int(nd))
+            W = Tb.T @ P[i]                                   # (k, 6)
+            rr.append(np.repeat(6 * i + np.arange(6)[None, :], cols.size, axis=0).ravel())
+            cc.append(np.repeat(cols, 6))
+            vv.append(W.ravel())
+        return sp.csr_matrix((np.concatenate(vv), (np.concatenate(rr), np.concatenate(cc))),
+                             shape=(6 * len(b.deck_nodes), self.n_free))
+
     def deck_motion(self, stations, mode: Literal["node", "consistent"] = "consistent"
                     ) -> sp.csr_matrix:
         """Stacked read-out operators (6 n_s, n_free): [ux, uy, uz, rx, ry, rz] (deck frame)."""

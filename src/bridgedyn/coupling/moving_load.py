@@ -61,13 +61,15 @@ from bridgedyn.vehicle import condense_to_centre
 LOAD_MODES = ("node", "consistent", "wheels")
 
 
-def centrifugal_mass(vehicle, which: Literal["total", "sprung"] = "total") -> float:
-    """Mass [t] whose centrifugal force is applied: the total or the sprung (body) mass."""
+def centrifugal_mass(vehicle, which: Literal["total", "sprung", "none"] = "total") -> float:
+    """Mass [t] whose centrifugal force is applied: total, sprung (body) mass, or none (0)."""
+    if which == "none":
+        return 0.0
     if which == "total":
         return float(vehicle.total_mass)
     if which == "sprung":
         return float(getattr(vehicle, "body_mass", vehicle.total_mass))
-    raise InputError("centrifugal_mass", which, "'total' or 'sprung'")
+    raise InputError("centrifugal_mass", which, "'total', 'sprung' or 'none'")
 
 
 def _inv_radius(radius: np.ndarray) -> np.ndarray:

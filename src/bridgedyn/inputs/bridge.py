@@ -39,6 +39,7 @@ and raise :class:`~bridgedyn.errors.InputError` naming the key path, e.g.
 
 from __future__ import annotations
 
+import itertools
 import math
 from typing import TYPE_CHECKING, Annotated, Literal
 
@@ -183,7 +184,7 @@ class PierSectionInput(Frozen):
         return self
 
     def build(self) -> Section:
-        """Section with ``inertia_vertical`` = longitudinal sway, ``inertia_lateral`` = transverse."""
+        """Section: ``inertia_vertical`` = longitudinal sway, ``inertia_lateral`` = transverse."""
         if self.diameter is not None:
             return circle(self.diameter)
         if self.width_longitudinal is not None:
@@ -330,7 +331,7 @@ class BridgeInput(Frozen):
                                  "has no bearing; add a [[bridge.bearings]] entry for it")
         if isinstance(self.superelevation, list):
             st = [p[0] for p in self.superelevation]
-            if not st or any(b <= a for a, b in zip(st, st[1:], strict=False)):
+            if not st or any(b <= a for a, b in itertools.pairwise(st)):
                 raise InputError(f"{prefix}.superelevation", self.superelevation,
                                  "needs [station, slope] pairs with increasing stations")
 
@@ -340,3 +341,28 @@ class BridgeInput(Frozen):
 
         self.check(prefix)
         return build_bridge(self, prefix=prefix)
+
+
+def load_bridge(source) -> BridgeModel:
+    """Build the bridge of a scenario file or built-in example name (only its ``[bridge]``).
+
+    Raises
+    ------
+    InputError
+        If the file has no ``[bridge]`` table, or naming the first bad key.
+    """
+    from pathlib import Path
+
+    from bridgedyn.inputs import examples
+    from bridgedyn.inputs.base import read_toml, validate
+
+    p = Path(source)
+    if not p.is_file() and str(source) in examples.names():
+        import tomllib
+
+        data = tomllib.loads(examples.text(str(source)))
+    else:
+        data = read_toml(p)
+    if "bridge" not in data:
+        raise InputError("bridge", "<missing>", f"{source} has no [bridge] table")
+    return validate(BridgeInput, data["bridge"], "bridge").build()

@@ -18,7 +18,7 @@ from bridgedyn.inputs.base import Frozen
 from bridgedyn.road.iri import calibrate_to_iri
 from bridgedyn.road.measured import read_profile_csv, resample
 from bridgedyn.road.profile import Coherence, RoadProfile, synthesize
-from bridgedyn.road.psd import HondaPSD, HondaReading, ISO8608PSD, RoadPSD, TablePSD
+from bridgedyn.road.psd import ISO8608PSD, HondaPSD, HondaReading, RoadPSD, TablePSD
 
 #: The paper's reading of its alpha: with wavenumbers in rad/m alpha = 1.5e-6 gives an
 #: expected IRI of 3.96 m/km, beside the 4.10 quoted; in cycle/m it would give 8.65.
@@ -83,6 +83,15 @@ class RoadInput(Frozen):
             raise ValueError(msg)
         return v
 
+    @field_validator("road_class", "gd0", "n", "G")
+    @classmethod
+    def _applies(cls, v: object, info: ValidationInfo) -> object:
+        wanted = "iso8608" if info.field_name in ("road_class", "gd0") else "table"
+        if v is not None and info.data.get("psd") not in (wanted, None):
+            msg = f"applies to psd = {wanted!r} only (psd is {info.data['psd']!r})"
+            raise ValueError(msg)
+        return v
+
     @field_validator("gd0")
     @classmethod
     def _iso_level(cls, v: float | None, info: ValidationInfo) -> float | None:
@@ -125,7 +134,8 @@ class RoadInput(Frozen):
     def _band(cls, v: float, info: ValidationInfo) -> float:
         lo = info.data.get("wavelength_min")
         if lo is not None and v <= lo:
-            msg = f"must be > wavelength_min = {lo!r} m (the band is wavelength_min < wavelength_max)"
+            msg = (f"must be > wavelength_min = {lo!r} m "
+                   "(the band is wavelength_min < wavelength_max)")
             raise ValueError(msg)
         n_lo = info.data.get("n")
         if info.data.get("psd") == "table" and n_lo and lo is not None and (
@@ -140,7 +150,8 @@ class RoadInput(Frozen):
     def _spacing(cls, v: float, info: ValidationInfo) -> float:
         lo = info.data.get("wavelength_min")
         if lo is not None and v >= 0.5 * lo:
-            msg = f"must be < wavelength_min / 2 = {lo / 2:.6g} m so the shortest waves do not alias"
+            msg = (f"must be < wavelength_min / 2 = {lo / 2:.6g} m "
+                   "so the shortest waves do not alias")
             raise ValueError(msg)
         return v
 
@@ -211,5 +222,6 @@ class RoadInput(Frozen):
         psd = self.target_psd(length=length, rng=rng, x_start=x_start)
         if psd is None:
             n_x = int(np.ceil(length / self.dx - 1e-9)) + 1
-            return RoadProfile(x_start + self.dx * np.arange(n_x), np.zeros((2, n_x)), "smooth road")
+            x = x_start + self.dx * np.arange(n_x)
+            return RoadProfile(x, np.zeros((2, n_x)), "smooth road")
         return synthesize(psd, length=length, x_start=x_start, rng=rng, **self._synthesis())

@@ -152,11 +152,10 @@ def spectrum(run, f_max: float = 15.0):
         f, a = it.spectrum_frequency_hz, it.spectrum_amplitude
         keep = f <= f_max
         label = f"{it.index}{_ordinal(it.index)} iteration"
-        ax.plot(f[keep], a[keep], lw=0.9, label=label)
         if a.size:
             k = int(np.argmax(a))
-            ax.annotate(f"{f[k]:.2f} Hz", (f[k], a[k]), textcoords="offset points",
-                        xytext=(5, -5 - 10 * (it.index - 1)), fontsize=8)
+            label += f" (peak {a[k]:.3g} kN at {f[k]:.2f} Hz)"
+        ax.plot(f[keep], a[keep], lw=0.9, label=label)
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel("|FFT(F_z)| [kN]")
     ax.set_title(f"Fourier analysis of the bounce force F_z, v = {run.speed_kmh:g} km/h")

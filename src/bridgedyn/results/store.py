@@ -76,7 +76,9 @@ class AtomicFiles:
 
     def __exit__(self, exc_type, exc, tb) -> None:
         if exc_type is None:
+            mode = 0o666 & ~_umask()
             for target, tmp in self._staged.items():
+                os.chmod(tmp, mode)  # mkstemp makes 0600; give the usual permissions
                 os.replace(tmp, target)
         else:
             self.discard()
@@ -91,6 +93,12 @@ class AtomicFiles:
     def targets(self) -> tuple[Path, ...]:
         """The files that will be written."""
         return tuple(self._staged)
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
 
 
 @contextmanager

@@ -107,11 +107,12 @@ def _run(run) -> dict[str, Any]:
 
 
 def all_warnings(result) -> list[str]:
-    """Every run's and iteration's warnings (each once, prefixed by the speed), then the run's."""
-    out: list[str] = []
-    for r in result.runs:
-        own = [*r.warnings, *(w for it in r.iterations for w in it.bridge_warnings)]
-        out += [f"{r.speed_kmh:g} km/h: {w}" for w in dict.fromkeys(own)]
+    """Every speed's warnings (prefixed by the speed), then the run-level ones.
+
+    A speed's warnings include its iterations' (e.g. wheel lift-off), as the
+    coupling collects them into ``SpeedRun.warnings``.
+    """
+    out = [f"{r.speed_kmh:g} km/h: {w}" for r in result.runs for w in r.warnings]
     out += list(getattr(result, "warnings", ()))
     return out
 

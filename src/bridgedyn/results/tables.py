@@ -78,12 +78,15 @@ class ComparisonTable:
     def to_rich(self):
         """A :class:`rich.table.Table` of the cells."""
         from rich.table import Table
+        from rich.text import Text
 
-        table = Table(title=self.title, caption=self.note or None, caption_justify="left")
+        # Text objects, not markup: "[cm]" in a header is a unit, not a style.
+        table = Table(title=Text(self.title), caption=Text(self.note) if self.note else None,
+                      caption_justify="left")
         for i, col in enumerate(self.columns):
-            table.add_column(col, justify="left" if i == 0 else "right")
+            table.add_column(Text(col), justify="left" if i == 0 else "right")
         for row in self.rows:
-            table.add_row(*row)
+            table.add_row(*(Text(c) for c in row))
         return table
 
     def to_text(self) -> str:

@@ -16,13 +16,13 @@ from bridgedyn.road.iri import (
 )
 from bridgedyn.road.measured import estimate_psd, read_profile_csv, resample, write_profile_csv
 from bridgedyn.road.profile import Coherence, RoadProfile, frequency_grid, synthesize
-from bridgedyn.road.psd import ISO_CLASSES, HondaPSD, ISO8608PSD, RoadPSD, TablePSD, band_variance
+from bridgedyn.road.psd import ISO8608PSD, ISO_CLASSES, HondaPSD, RoadPSD, TablePSD, band_variance
 
 __all__ = [
+    "ISO8608PSD",
     "ISO_CLASSES",
     "Coherence",
     "HondaPSD",
-    "ISO8608PSD",
     "RoadPSD",
     "RoadProfile",
     "TablePSD",

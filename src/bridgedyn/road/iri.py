@@ -99,8 +99,8 @@ def rectified_slope(x: np.ndarray, z: np.ndarray) -> tuple[np.ndarray, np.ndarra
     if not (np.all(np.isfinite(x)) and np.all(np.isfinite(z))):
         raise InputError("z", "non-finite values", "stations and elevations must be finite")
     dx = _uniform_spacing(x)
-    nb = max(int(round(BASE_LENGTH / dx)), 1)
-    i11 = int(round(LEAD_IN / dx))
+    nb = max(round(BASE_LENGTH / dx), 1)
+    i11 = round(LEAD_IN / dx)
     if i11 + nb >= x.size:
         raise InputError("profile length", x[-1] - x[0],
                          f"the IRI needs at least {LEAD_IN + BASE_LENGTH:g} m of profile")

@@ -71,7 +71,8 @@ def read_profile_csv(path: str | Path) -> RoadProfile:
             if n_cols is None:
                 n_cols = len(values)
             elif len(values) != n_cols:
-                raise InputError(where, line, f"has {len(values)} columns; earlier rows had {n_cols}")
+                raise InputError(where, line,
+                                 f"has {len(values)} columns; earlier rows had {n_cols}")
             if rows and values[0] <= rows[-1][0]:
                 raise InputError(f"{where}, column 1 (station)", values[0],
                                  f"stations must increase; the previous one is {rows[-1][0]!r}")

@@ -19,6 +19,7 @@ through the isotropic-surface coherence of Kamash & Robson (1978) (see :class:`C
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Literal
 
 import numpy as np
@@ -70,7 +71,8 @@ class RoadProfile:
         if z.ndim != 2 or z.shape[1] != x.size:
             raise InputError("profile.elevation", z.shape, f"must have shape (n_tracks, {x.size})")
         if not (np.all(np.isfinite(x)) and np.all(np.isfinite(z))):
-            raise InputError("profile", "non-finite values", "stations and elevations must be finite")
+            raise InputError("profile", "non-finite values",
+                             "stations and elevations must be finite")
         if np.any(np.diff(x) <= 0.0):
             raise InputError("profile.x", "not increasing", "stations must be strictly increasing")
         object.__setattr__(self, "x", x)
@@ -136,12 +138,16 @@ class RoadProfile:
         ``outside`` when given (0.0 for a flat run-on), else :class:`InputError`.
         """
         xq = np.asarray(x, dtype=float)
-        z = self._track(track)
+        self._track(track)
         self._check_inside(xq, outside)
-        edge = 2 if self.x.size > 2 else 1
-        g = np.gradient(z, self.x, edge_order=edge)
         fill = 0.0 if outside is None else outside
-        return np.interp(xq, self.x, g, left=fill, right=fill)
+        return np.interp(xq, self.x, self._gradient[track], left=fill, right=fill)
+
+    @cached_property
+    def _gradient(self) -> np.ndarray:
+        """dr/dx at the stations, (n_tracks, n_x), computed once (calls come per time step)."""
+        edge = 2 if self.x.size > 2 else 1
+        return np.gradient(self.elevation, self.x, axis=1, edge_order=edge)
 
 
 @dataclass(frozen=True)

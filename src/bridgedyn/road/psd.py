@@ -107,7 +107,8 @@ class HondaPSD:
         if not (np.isfinite(self.alpha) and self.alpha > 0.0):
             raise InputError("alpha", self.alpha, "must be finite and > 0")
         if not (np.isfinite(self.beta) and self.beta > 0.0):
-            raise InputError("beta", self.beta, "must be finite and > 0 (2.03 asphalt, 1.85 concrete)")
+            raise InputError("beta", self.beta,
+                             "must be finite and > 0 (2.03 asphalt, 1.85 concrete)")
         if self.reading not in ("two-sided-cycles", "two-sided-radians"):
             raise InputError("alpha_reading", self.reading,
                              "must be 'two-sided-cycles' or 'two-sided-radians'")

@@ -32,7 +32,10 @@ from bridgedyn.study.spec import SEED_KEY, SPEED_KEY, Distribution, Scalar, Stud
 #: (default :func:`bridgedyn.inputs.scenario.load_scenario`), raising InputError.
 ScenarioLoader = Callable[[dict[str, Any]], Any]
 
+_NO_MATCH = "matches no key of the scenario (check the spelling against the scenario file)"
 _PART = re.compile(r"([^.\[\]]+)|\[(\d+)\]")
+#: Start of the message of an InputError for a key the scenario does not have.
+UNKNOWN_KEY = "unknown key"
 _KEY = re.compile(r"[^.\[\]]+(\.[^.\[\]]+|\[\d+\])*")
 
 
@@ -115,28 +118,17 @@ def set_key(d: dict[str, Any], key: str, value: Any) -> None:
              for m in _PART.finditer(key)]
     node: Any = d
     for here, nxt in itertools.pairwise([*parts, None]):
+        ok = (isinstance(node, list) and -len(node) <= here < len(node)
+              if isinstance(here, int) else isinstance(node, dict))
+        if not ok:
+            where = f"index [{here}]" if isinstance(here, int) else f"'{here}'"
+            raise InputError(key, value, f"{UNKNOWN_KEY}: {where} is not in the scenario")
         if nxt is None:
-            _put(node, here, value, key)
-            return
-        if isinstance(here, int):
-            if not isinstance(node, list) or not -len(node) <= here < len(node):
-                raise InputError(key, value, f"unknown key: index [{here}] is not in the scenario")
+            node[here] = value
+        elif isinstance(here, int):
             node = node[here]
-            continue
-        if not isinstance(node, dict):
-            raise InputError(key, value, f"unknown key: '{here}' is not inside a table of the scenario")
-        node = node.setdefault(here, [] if isinstance(nxt, int) else {})
-
-
-def _put(node: Any, part: str | int, value: Any, key: str) -> None:
-    if isinstance(part, int):
-        if not isinstance(node, list) or not -len(node) <= part < len(node):
-            raise InputError(key, value, f"unknown key: index [{part}] is not in the scenario")
-        node[part] = value
-    elif isinstance(node, dict):
-        node[part] = value
-    else:
-        raise InputError(key, value, f"unknown key: '{part}' is not inside a table of the scenario")
+        else:
+            node = node.setdefault(here, [] if isinstance(nxt, int) else {})
 
 
 def _seed_of(entropy: int, spawn_key: tuple[int, ...]) -> int:
@@ -213,10 +205,8 @@ def _check_run(load: ScenarioLoader, plan_base: dict, spec: RunSpec,
     except InputError as exc:
         key = _matching_key(exc.field, keys)
         section = "random" if key in study.random else "grid"
-        if key is not None and "unknown key" in str(exc.allowed):
-            raise InputError(f"{section}.{key}", dict(spec.values)[key],
-                             "matches no key of the scenario (check the spelling "
-                             "against the scenario file)") from None
+        if key is not None and UNKNOWN_KEY in str(exc.allowed):
+            raise InputError(f"{section}.{key}", dict(spec.values)[key], _NO_MATCH) from None
         if key is None or section == "grid":
             raise InputError(f"{section}.{key or exc.field}", exc.value,
                              f"{exc.allowed} (in run {spec.index})") from None
@@ -277,8 +267,7 @@ def plan_study(source: Any, *, load: ScenarioLoader | None = None) -> StudyPlan:
     except InputError as exc:
         key = _matching_key(exc.field, list(study.overrides))
         if key is not None:
-            allowed = ("matches no key of the scenario (check the spelling against the "
-                       "scenario file)" if "unknown key" in str(exc.allowed) else exc.allowed)
+            allowed = _NO_MATCH if UNKNOWN_KEY in str(exc.allowed) else exc.allowed
             raise InputError(f"overrides.{key}", study.overrides[key], allowed) from None
         raise InputError(f"base.{exc.field}", exc.value, exc.allowed) from None
     runs = _expand(study, _base_speeds(base_model, base))

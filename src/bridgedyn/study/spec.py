@@ -3,7 +3,7 @@
 A study is a TOML file (or a dict) of this shape::
 
     name = "anhanguera-speeds"
-    base = "anhanguera-900"        # example name, path to a scenario TOML, or an inline [base] table
+    base = "anhanguera-900"        # example name, scenario TOML path, or an inline [base] table
     seed = 2017                    # study seed: every run's seed derives from it and the run index
     combine = "product"            # every combination of the grid, or "sample" with sample = N
     replicates = 20                # each grid point repeated, each with its own road
@@ -67,7 +67,7 @@ class Range(Frozen):
         out = [self.start + i * self.step for i in range(n)]
         # Integers stay integers so that integer fields (seeds, counts) validate.
         if all(float(v).is_integer() for v in (self.start, self.step)):
-            return [int(round(v)) for v in out]
+            return [round(v) for v in out]
         return [round(v, 12) for v in out]
 
 
@@ -98,7 +98,8 @@ class Distribution(Frozen):
         }[self.kind]
         missing = [n for n in need if getattr(self, n) is None]
         if missing:
-            msg = f"a {self.kind} distribution needs {', '.join(need)}; missing {', '.join(missing)}"
+            msg = (f"a {self.kind} distribution needs {', '.join(need)}; "
+                   f"missing {', '.join(missing)}")
             raise ValueError(msg)
         if self.kind == "lognormal" and not (self.mean is not None and self.mean > 0):
             msg = "a lognormal distribution needs mean > 0"

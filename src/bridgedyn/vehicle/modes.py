@@ -1,8 +1,9 @@
 """Undamped natural modes of a vehicle, each labelled by the motion that carries its energy.
 
-The label of a mode comes from the share of its kinetic energy
-(``m_j φ_j²``, equal to the strain-free share of the modal mass for the
-diagonal mass matrices of these models) in each kind of motion:
+The label of a mode comes from how its kinetic energy splits over the kinds
+of motion: with mass-normalised shapes and the diagonal mass matrices of these
+models, DOF j holds the share ``m_j φ_j²`` (the shares sum to 1), and the
+largest total below names the mode:
 
 ``"body bounce"``, ``"body roll"``, ``"body pitch"``
     The sprung body moves up and down, rolls about the longitudinal axis or
@@ -11,15 +12,16 @@ diagonal mass matrices of these models) in each kind of motion:
 ``"axle hop (axle k)"``
     The two unsprung masses of axle k move up and down together (wheel hop).
 ``"axle tramp (axle k)"``
-    The two unsprung masses of axle k move in opposite directions, the axle
-    rolls (the paper's "roll of the non-suspended mass").
+    The two unsprung masses of axle k move in opposite directions: the axle rolls.
 ``"axle hop (axles i, j in phase)"`` / ``"(axles i, j in antiphase)"``
-    Several axles share the motion; "in antiphase" means the axles move in
-    opposite directions, a pitch of the unsprung masses (the paper's "pitch of
-    the non-suspended mass"). The same for tramp.
+    Several axles share the motion (each holding at least 20 % of it), moving
+    the same way or opposite ways (the tandem's unsprung masses pitch). The
+    same for tramp.
 
 Axles are numbered from 1 at the front. A quarter car's wheel-hop mode is
-``"axle hop (axle 1)"``.
+``"axle hop (axle 1)"``. Table 3 of Schmidt & Mazzilli (2017) calls the 3C's
+tramp modes "roll of the non-suspended mass" and its front-axle hop "pitch of
+the non-suspended mass".
 """
 
 from __future__ import annotations

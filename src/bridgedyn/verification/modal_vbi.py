@@ -79,6 +79,7 @@ def sprung_vehicle_on_beam(
     *,
     road: Callable[[np.ndarray], np.ndarray] | None = None,
     road_slope: Callable[[np.ndarray], np.ndarray] | None = None,
+    road_breaks: tuple[float, ...] = (),
     x_start: float = 0.0,
     t_end: float | None = None,
     n_modes: int = 12,
@@ -104,6 +105,9 @@ def sprung_vehicle_on_beam(
     road, road_slope : callable(x) -> r [m], dr/dx, optional
         Road elevation under a wheel at beam coordinate x (same for all
         wheels); smooth (zero) by default.
+    road_breaks : tuple of float
+        Coordinates [m] where the road slope jumps (the integration restarts
+        there).
     x_start : float
         Beam coordinate of the CM at t = 0 [m] (the leading wheel should
         not be on the beam yet).
@@ -162,9 +166,9 @@ def sprung_vehicle_on_beam(
         return np.concatenate([qd, qdd, zd, zdd])
 
     # break the integration where a wheel enters or leaves the beam (force jumps)
-    events = sorted({0.0, t_end, *[float(t) for t in
-                     np.concatenate([(0.0 - x_start - wheel_x) / speed,
-                                     (L - x_start - wheel_x) / speed]) if 0.0 < t < t_end]})
+    marks = np.concatenate([[0.0, L], np.asarray(road_breaks, dtype=float)])
+    crossings = (marks[:, None] - x_start - wheel_x[None, :]).ravel() / speed
+    events = sorted({0.0, t_end, *[float(t) for t in crossings if 0.0 < t < t_end]})
     t_out = np.linspace(0.0, t_end, n_out)
     y = np.zeros(2 * n_modes + 2 * n_v)
     sols = []

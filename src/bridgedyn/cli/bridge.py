@@ -1,0 +1,133 @@
+"""``bridgedyn plot-model``: pictures of the bridge model and its first modes.
+
+Also :func:`bridge_modes_payload`, the bridge part of ``bridgedyn modes --json``.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated, Any
+
+import numpy as np
+import typer
+
+from bridgedyn.bridge.analysis import EFFECTIVE_MASS_AXES
+from bridgedyn.bridge.model import BridgeModel
+from bridgedyn.cli.app import app
+from bridgedyn.errors import InputError
+from bridgedyn.inputs.bridge import load_bridge
+
+
+def bridge_modes_payload(bridge: BridgeModel, n_modes: int) -> dict[str, Any]:
+    """The bridge part of the ``modes --json`` output.
+
+    Parameters
+    ----------
+    bridge : BridgeModel
+    n_modes : int
+        Number of modes (>= 1).
+
+    Returns
+    -------
+    dict
+        ``{"frequencies_hz": [float] (ascending), "mode_types": [str],
+        "effective_mass_ratios": [[X, Y, Z, RX, RY, RZ], ...] (fractions of the
+        mass carried by the free DOFs), "effective_mass_axes": [...],
+        "total_mass_t": float}``.
+    """
+    if n_modes < 1:
+        raise InputError("n_modes", n_modes, "must be >= 1")
+    modes = bridge.modes(n_modes)
+    return {
+        "frequencies_hz": [float(f) for f in modes.frequencies_hz],
+        "mode_types": list(modes.types),
+        "effective_mass_ratios": [[float(x) for x in row] for row in modes.effective_mass_ratios],
+        "effective_mass_axes": list(EFFECTIVE_MASS_AXES),
+        "total_mass_t": float(bridge.assembly.total_mass("Z")),
+    }
+
+
+def _plan(ax, bridge: BridgeModel) -> None:
+    """Deck axis, supports, piers and joints in plan."""
+    x = bridge.frame.nodes[bridge.deck_nodes]
+    ax.plot(x[:, 0], x[:, 1], "-", color="0.3", lw=1.5, label="deck axis")
+    for sup in bridge.supports:
+        p = bridge.frame.nodes[sup.deck_nodes[0]]
+        marker = "s" if sup.kind == "pier" else "^"
+        ax.plot(p[0], p[1], marker, color="C0", ms=7)
+        if sup.pier_nodes:
+            q = bridge.frame.nodes[sup.pier_nodes[0]]
+            ax.plot(q[0], q[1], "o", color="C1", ms=4)
+        for c in sup.bearings:
+            b = bridge.frame.nodes[bridge.frame.connectors[c, 1]]
+            ax.plot(b[0], b[1], ".", color="C2", ms=3)
+        n = sup.frame[1]
+        ax.annotate(sup.name, (p[0], p[1]), xytext=(p[0] + 12 * n[0], p[1] + 12 * n[1]),
+                    ha="center", fontsize=8)
+    for s in bridge.joints:
+        p = bridge.alignment.position(s)[0]
+        ax.plot(p[0], p[1], "x", color="C3", ms=10, mew=2, label="expansion joint")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("X [m]")
+    ax.set_ylabel("Y [m]")
+
+
+def _mode_figure(plt, bridge: BridgeModel, modes, k: int):
+    u = bridge.assembly.full(modes.phi[:, k])
+    dn = bridge.deck_nodes
+    R = bridge.node_frames[dn]
+    loc = np.einsum("nij,nj->ni", R, u[dn, :3])
+    x = bridge.frame.nodes[dn]
+    scale = 0.08 * bridge.deck_length / max(np.abs(u[dn, :3]).max(), 1e-12)
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(9, 7))
+    a1.plot(x[:, 0], x[:, 1], "-", color="0.75", lw=1)
+    a1.plot(x[:, 0] + scale * u[dn, 0], x[:, 1] + scale * u[dn, 1], "-", color="C0")
+    a1.set_aspect("equal", adjustable="datalim")
+    a1.set_title(f"mode {k + 1}: {modes.frequencies_hz[k]:.3f} Hz, {modes.types[k]} (plan)")
+    a1.set_xlabel("X [m]")
+    a1.set_ylabel("Y [m]")
+    a2.axhline(0.0, color="0.75", lw=1)
+    a2.plot(bridge.deck_stations, loc[:, 2], "-", color="C0", label="vertical")
+    a2.plot(bridge.deck_stations, loc[:, 1], "--", color="C1", label="lateral")
+    a2.plot(bridge.deck_stations, loc[:, 0], ":", color="C2", label="longitudinal")
+    for sup in bridge.supports:
+        a2.axvline(sup.station, color="0.85", lw=0.8)
+    a2.set_xlabel("station [m]")
+    a2.set_ylabel("mode shape (mass-normalised)")
+    a2.set_title("elevation: deck motion in the deck frame")
+    a2.legend(fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
+@app.command("plot-model")
+def plot_model(
+    scenario: Annotated[str, typer.Argument(help="Scenario TOML file or built-in example name.")],
+    out: Annotated[Path, typer.Option("--out", help="Folder for the PNG files.")] = Path("."),
+    n_modes: Annotated[int, typer.Option("--modes", help="Number of mode-shape pictures.",
+                                         min=0, max=50)] = 6,
+) -> None:
+    """Write PNGs of the bridge plan (supports, piers, joints) and of its first mode shapes."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    bridge = load_bridge(scenario)
+    out.mkdir(parents=True, exist_ok=True)
+    fig, ax = plt.subplots(figsize=(9, 7))
+    _plan(ax, bridge)
+    ax.set_title(f"{Path(scenario).stem}: plan ({len(bridge.spans)} spans, "
+                 f"{bridge.deck_length:g} m)")
+    written = [out / "model-plan.png"]
+    fig.savefig(written[0], dpi=110)
+    plt.close(fig)
+    if n_modes:
+        modes = bridge.modes(n_modes)
+        for k in range(n_modes):
+            fig = _mode_figure(plt, bridge, modes, k)
+            written.append(out / f"mode-{k + 1:02d}.png")
+            fig.savefig(written[-1], dpi=110)
+            plt.close(fig)
+    for p in written:
+        typer.echo(str(p))

@@ -1,0 +1,46 @@
+"""Vehicle-bridge coupling: the moving load (eqs. 4-8) and the iterative method (section 3).
+
+The only place where vehicle and bridge meet. :func:`run_iterative` runs the
+paper's method at one speed; :func:`run_moving_force` its first (rigid-deck)
+iteration; :func:`run_crawl` the quasi-static reference of the DAFs. No file
+is written here. Units: m, s, kN, kN·m, t, rad.
+"""
+
+from bridgedyn.coupling.crawl import CrawlResult, run_crawl
+from bridgedyn.coupling.deck_operators import DeckOperators, StepOperator
+from bridgedyn.coupling.deviation import deviation_percent, force_spectrum, srss_deviation
+from bridgedyn.coupling.iteration import IterationOptions, run_iterative, run_moving_force
+from bridgedyn.coupling.moving_load import (
+    LOAD_MODES,
+    centrifugal_mass,
+    condensed_deck_forces,
+    deck_load_history,
+    wheel_deck_forces,
+)
+from bridgedyn.coupling.path import VehiclePath
+from bridgedyn.coupling.results import IterationRecord, SpeedRun, StationHistories
+from bridgedyn.coupling.time_step import check_time_step, choose_time_step
+
+__all__ = [
+    "LOAD_MODES",
+    "CrawlResult",
+    "DeckOperators",
+    "IterationOptions",
+    "IterationRecord",
+    "SpeedRun",
+    "StationHistories",
+    "StepOperator",
+    "VehiclePath",
+    "centrifugal_mass",
+    "check_time_step",
+    "choose_time_step",
+    "condensed_deck_forces",
+    "deck_load_history",
+    "deviation_percent",
+    "force_spectrum",
+    "run_crawl",
+    "run_iterative",
+    "run_moving_force",
+    "srss_deviation",
+    "wheel_deck_forces",
+]

@@ -1,0 +1,107 @@
+"""Newmark / HHT-alpha stepping of a banded structure, for long bridge runs.
+
+The same scheme, coefficients and results as
+:class:`bridgedyn.solvers.newmark.Newmark` (the tests compare them to
+round-off), arranged for speed when the matrices are symmetric and, after a
+reverse Cuthill-McKee renumbering, narrowly banded (a bridge deck on piers:
+half-bandwidth ~ 25 for 1400 DOFs):
+
+* the effective stiffness ``c0 M + (1 + α)(c3 C + K)`` is factorised ONCE by
+  a banded Cholesky (LAPACK ``dpbtrf``), each step is one ``dpbtrs``;
+* the right-hand side ``M(...) + C(...) + α K u`` is three symmetric banded
+  matrix-vector products (BLAS ``dsbmv``), no sparse-matrix dispatch.
+
+A step costs ~50-100 µs for the paper's bridge instead of ~300 µs through
+the generic sparse path. When the band is wide (bandwidth > ``max_band``) the
+caller should use the generic :class:`Newmark` instead (:func:`banded_or_none`).
+
+Units: t, kN·s/m, kN/m, kN; m, s.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.linalg as sla
+import scipy.sparse as sp
+from scipy.linalg.blas import dsbmv
+from scipy.linalg.lapack import dpbtrs
+from scipy.sparse.csgraph import reverse_cuthill_mckee
+
+from bridgedyn.solvers.newmark import Newmark
+
+
+def _band(A: sp.spmatrix, p: np.ndarray, bw: int) -> np.ndarray:
+    """Upper banded storage ``ab[bw + i - j, j] = A[i, j]`` of the permuted matrix."""
+    C = sp.coo_matrix(sp.csr_matrix(A)[p][:, p])
+    up = C.col >= C.row
+    ab = np.zeros((bw + 1, A.shape[0]))
+    np.add.at(ab, (bw + C.row[up] - C.col[up], C.col[up]), C.data[up])
+    # Fortran order: LAPACK/BLAS would otherwise receive a copy at every call.
+    return np.asfortranarray(ab)
+
+
+class BandedNewmark:
+    """Newmark stepper on RCM-renumbered banded matrices (see the module docstring).
+
+    Parameters
+    ----------
+    M, C, K : sparse (n, n), symmetric
+    dt, beta, gamma, alpha :
+        As for :class:`Newmark` (its defaults).
+    """
+
+    def __init__(self, M, C, K, dt: float, *, beta=None, gamma=None, alpha: float = 0.0,
+                 max_band: int | None = None) -> None:
+        ref = Newmark(sp.eye(1, format="csr"), None, sp.eye(1, format="csr"), dt, beta=beta,
+                      gamma=gamma, alpha=alpha)   # validates and fills the defaults
+        self.dt, self.beta, self.gamma, self.alpha = ref.dt, ref.beta, ref.gamma, ref.alpha
+        b, g, h = self.beta, self.gamma, self.dt
+        # Chopra, table 5.4.2 (the same coefficients as Newmark).
+        self._c = (1.0 / (b * h * h), 1.0 / (b * h), 1.0 / (2.0 * b) - 1.0,
+                   g / (b * h), g / b - 1.0, h * (g / (2.0 * b) - 1.0))
+        M, C, K = (sp.csr_matrix(X) for X in (M, C, K))
+        self.n = K.shape[0]
+        pattern = (abs(M) + abs(C) + abs(K)).tocsr()
+        self.perm = reverse_cuthill_mckee(pattern, symmetric_mode=True).astype(int)
+        coo = sp.coo_matrix(pattern[self.perm][:, self.perm])
+        self.bandwidth = int(np.max(np.abs(coo.row - coo.col))) if coo.nnz else 0
+        bw = self.bandwidth
+        if max_band is not None and bw > max_band:
+            raise ValueError(f"bandwidth {bw} > {max_band}")
+        self._M, self._C, self._K = (_band(X, self.perm, bw) for X in (M, C, K))
+        c0, _, _, c3, _, _ = self._c
+        eff = self._M * c0 + (1.0 + alpha) * (self._C * c3 + self._K)
+        self._chol = np.asfortranarray(sla.cholesky_banded(eff, lower=False))
+        self._mass = np.asfortranarray(sla.cholesky_banded(self._M, lower=False))
+
+    def initial_acceleration(self, u, v, f) -> np.ndarray:
+        """Acceleration from the equation of motion at t = 0 (permuted vectors)."""
+        bw = self.bandwidth
+        r = f - dsbmv(bw, 1.0, self._C, v) - dsbmv(bw, 1.0, self._K, u)
+        a, info = dpbtrs(self._mass, r)
+        return a
+
+    def step(self, u, v, a, f_now, f_next):
+        """One step in permuted coordinates: returns (u1, v1, a1)."""
+        c0, c1, c2, c3, c4, c5 = self._c
+        al, bw = self.alpha, self.bandwidth
+        rhs = dsbmv(bw, 1.0, self._M, c0 * u + c1 * v + c2 * a)
+        rhs = dsbmv(bw, 1.0, self._C, (1.0 + al) * (c3 * u + c4 * v + c5 * a) + al * v,
+                    beta=1.0, y=rhs, overwrite_y=1)
+        if al != 0.0:
+            rhs = dsbmv(bw, al, self._K, u, beta=1.0, y=rhs, overwrite_y=1)
+        rhs += (1.0 + al) * f_next
+        if al != 0.0:
+            rhs -= al * f_now
+        u1, info = dpbtrs(self._chol, rhs, overwrite_b=1)
+        a1 = c0 * (u1 - u) - c1 * v - c2 * a
+        v1 = v + self.dt * ((1.0 - self.gamma) * a + self.gamma * a1)
+        return u1, v1, a1
+
+
+def banded_or_none(M, C, K, dt, *, beta=None, gamma=None, alpha=0.0, max_band: int = 200):
+    """A :class:`BandedNewmark` if the renumbered bandwidth is at most ``max_band``, else None."""
+    try:
+        return BandedNewmark(M, C, K, dt, beta=beta, gamma=gamma, alpha=alpha, max_band=max_band)
+    except (np.linalg.LinAlgError, ValueError):
+        return None

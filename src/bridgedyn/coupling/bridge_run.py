@@ -1,0 +1,240 @@
+"""The bridge's transient response to a moving load, recorded without storing u(t).
+
+A run needs few things from the displacement history: envelopes (max/min
+over time) and a few full histories of fixed linear outputs ``O u`` (section
+forces and deck motions at chosen stations), and the deck motion under the
+moving vehicle, read by operators that change with the step
+(:class:`~bridgedyn.coupling.deck_operators.StepOperator`). Storing u for
+every step (n_free x n_t) is avoided: the displacements of the DOFs the
+outputs need (the set D, the deck) are produced in chunks of time steps and
+reduced at once.
+
+Two integrators share the recording:
+
+* ``"newmark"``: :class:`bridgedyn.solvers.newmark.Newmark` on the full
+  model (its effective stiffness factorised once, in the constructor),
+  stepped here;
+* ``"modal"``: :class:`bridgedyn.solvers.modal_superposition.ModalSuperposition`,
+  all modal equations integrated at once, then
+  ``u_D = Φ_D q + R_DS f_S`` per chunk (R the residual flexibility, S the
+  loaded DOFs).
+
+A :class:`BridgeSolver` is built once per speed run (one dt) and reused by
+every iteration. Units: kN, m, s.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from bridgedyn.coupling.banded_newmark import banded_or_none
+from bridgedyn.coupling.deck_operators import StepOperator
+from bridgedyn.errors import InputError
+from bridgedyn.solvers.modal_superposition import ModalSuperposition
+from bridgedyn.solvers.newmark import Newmark
+
+#: Time steps per recording chunk.
+CHUNK = 1024
+
+
+@dataclass(frozen=True)
+class Recorded:
+    """What a bridge run keeps.
+
+    Attributes
+    ----------
+    maximum, minimum : ndarray (n_out,)
+        Envelopes over time of every fixed output.
+    history : ndarray (n_hist, n_t)
+        Full histories of the fixed outputs ``history_rows``.
+    readouts : tuple of ndarray (q, n_t)
+        Each step operator's read-out of the displacements.
+    """
+
+    maximum: np.ndarray
+    minimum: np.ndarray
+    history: np.ndarray
+    readouts: tuple[np.ndarray, ...]
+
+
+class BridgeSolver:
+    """Integrate ``M a + C v + K u = F(t)`` for one dt and record outputs.
+
+    Parameters
+    ----------
+    K, M : sparse (n, n)
+        Stiffness and mass of the free DOFs.
+    C : sparse (n, n)
+        Rayleigh damping ``a0 M + a1 K`` (direct integration).
+    rayleigh : (a0, a1)
+        Its coefficients (modal integration).
+    modes : ModalResult-like
+        Mass-normalised modes (``omega``, ``phi``) for the modal integrator.
+    dt : float
+        Time step [s].
+    integrator : {"newmark", "modal"}
+    beta, gamma, alpha : float or None
+        Newmark / HHT parameters.
+    static_correction : bool
+        Residual-flexibility correction of the modal integrator.
+    """
+
+    def __init__(self, K, M, C, rayleigh, modes, dt: float, *, integrator: str = "newmark",
+                 beta=None, gamma=None, alpha: float = 0.0, static_correction: bool = True,
+                 k_factor=None) -> None:
+        self.n = K.shape[0]
+        self.dt = float(dt)
+        self.integrator = integrator
+        self._k_factor = k_factor
+        if integrator == "newmark":
+            self._banded = banded_or_none(M, C, K, dt, beta=beta, gamma=gamma, alpha=alpha)
+            self._nm = None if self._banded is not None else \
+                Newmark(M, C, K, dt, beta=beta, gamma=gamma, alpha=alpha)
+        elif integrator == "modal":
+            self._ms = ModalSuperposition(K, M, modes, tuple(rayleigh), dt,
+                                          static_correction=False)
+            self._static_correction = bool(static_correction)
+            self._phi = np.asarray(modes.phi)
+            self._omega = np.asarray(modes.omega)
+            self._kinv_cols: dict[bytes, np.ndarray] = {}
+            self._K = K
+        else:
+            raise InputError("analysis.integrator", integrator, "'newmark' or 'modal'")
+
+    # ------------------------------------------------------------------ helpers
+    def _k_solve(self, B: np.ndarray) -> np.ndarray:
+        if self._k_factor is None:
+            self._k_factor = spla.splu(sp.csc_matrix(self._K))
+        return self._k_factor.solve(B)
+
+    def _residual(self, D: np.ndarray, S: np.ndarray) -> np.ndarray:
+        """R[D, S] = K^-1[D, S] − Φ_D Ω^-2 Φ_Sᵀ, with K^-1[:, S] cached per S."""
+        key = S.tobytes()
+        if key not in self._kinv_cols:
+            E = np.zeros((self.n, S.size))
+            E[S, np.arange(S.size)] = 1.0
+            self._kinv_cols = {key: self._k_solve(E)}
+        X = self._kinv_cols[key]
+        return X[D] - (self._phi[D] / self._omega ** 2) @ self._phi[S].T
+
+    # ---------------------------------------------------------------------- run
+    def run(self, F: sp.csc_matrix, fixed: sp.csr_matrix, history_rows: np.ndarray,
+            readouts: tuple[StepOperator, ...] = ()) -> Recorded:
+        """Integrate from rest under the load history F (n, n_t) and record.
+
+        Parameters
+        ----------
+        F : sparse (n, n_t)
+            Free-DOF loads [kN, kN·m].
+        fixed : sparse (n_out, n)
+            Fixed linear outputs whose envelopes are kept.
+        history_rows : ndarray of int (n_hist,)
+            Rows of ``fixed`` whose full histories are kept.
+        readouts : tuple of StepOperator
+            Time-varying read-outs (q, n_t) each.
+        """
+        F = sp.csc_matrix(F)
+        F.sum_duplicates()
+        n_t = F.shape[1]
+        fixed = sp.csr_matrix(fixed)
+        D = np.unique(np.concatenate([fixed.indices] + [r.rows.ravel() for r in readouts]
+                                     + [np.zeros(0, dtype=int)])).astype(int)
+        pos = np.full(self.n, -1)
+        pos[D] = np.arange(D.size)
+        fixed_D = fixed[:, D].tocsr()
+        read_pos = [pos[r.rows] for r in readouts]
+        n_out = fixed.shape[0]
+        rec = _Recorder(fixed_D, np.asarray(history_rows, dtype=int), read_pos, readouts,
+                        n_out, n_t)
+        if self.integrator == "newmark":
+            self._run_newmark(F, D, rec)
+        else:
+            self._run_modal(F, D, rec)
+        return rec.result()
+
+    def _run_newmark(self, F: sp.csc_matrix, D: np.ndarray, rec: _Recorder) -> None:
+        nm = self._nm
+        n, n_t = self.n, F.shape[1]
+        if self._banded is not None:
+            # Work in the banded solver's renumbering: row i of the state is DOF perm[i].
+            nm = self._banded
+            inv = np.empty(n, dtype=int)
+            inv[nm.perm] = np.arange(n)
+            F = sp.csc_matrix(F[nm.perm])
+            D = inv[D]
+        ptr, idx, val = F.indptr, F.indices, F.data
+
+        def column(i: int) -> np.ndarray:
+            f = np.zeros(n)
+            f[idx[ptr[i]:ptr[i + 1]]] = val[ptr[i]:ptr[i + 1]]
+            return f
+
+        u = np.zeros(n)
+        v = np.zeros(n)
+        f = column(0)
+        a = nm.initial_acceleration(u, v, f) if f.any() else np.zeros(n)
+        buf = np.empty((D.size, min(CHUNK, n_t)))
+        start = 0
+        for i in range(n_t):
+            if i > 0:
+                f_next = column(i)
+                u, v, a = nm.step(u, v, a, f, f_next)
+                f = f_next
+            j = i - start
+            buf[:, j] = u[D]
+            if j == buf.shape[1] - 1 or i == n_t - 1:
+                rec.consume(start, buf[:, :j + 1])
+                start = i + 1
+
+    def _run_modal(self, F: sp.csc_matrix, D: np.ndarray, rec: _Recorder) -> None:
+        ms = self._ms
+        n_t = F.shape[1]
+        p = ms.modal_load(F)
+        Q = ms.modal_response(p)[0]
+        phi_D = self._phi[D]
+        S = np.flatnonzero(np.diff(sp.csr_matrix(F).indptr))
+        R_DS = None
+        if self._static_correction and S.size:
+            R_DS = self._residual(D, S)
+            F_S = sp.csr_matrix(F)[S].tocsc()
+        for start in range(0, n_t, CHUNK):
+            stop = min(start + CHUNK, n_t)
+            U = phi_D @ Q[:, start:stop]
+            if R_DS is not None:
+                U += np.asarray((F_S[:, start:stop].T @ R_DS.T).T)
+            rec.consume(start, U)
+
+
+class _Recorder:
+    """Reduce chunks of u_D into envelopes, histories and read-outs."""
+
+    def __init__(self, fixed_D, history_rows, read_pos, readouts, n_out, n_t) -> None:
+        self.fixed_D = fixed_D
+        self.history_rows = history_rows
+        self.read_pos = read_pos
+        self.readouts = readouts
+        self.maximum = np.full(n_out, -np.inf)
+        self.minimum = np.full(n_out, np.inf)
+        self.history = np.empty((history_rows.size, n_t))
+        self.reads = [np.empty((r.weights.shape[2], n_t)) for r in readouts]
+
+    def consume(self, start: int, U: np.ndarray) -> None:
+        c = U.shape[1]
+        sl = slice(start, start + c)
+        if self.fixed_D.shape[0]:
+            Y = self.fixed_D @ U
+            np.maximum(self.maximum, Y.max(axis=1), out=self.maximum)
+            np.minimum(self.minimum, Y.min(axis=1), out=self.minimum)
+            self.history[:, sl] = Y[self.history_rows]
+        cols = np.arange(c)[:, None]
+        for r, pos, out in zip(self.readouts, self.read_pos, self.reads, strict=True):
+            gathered = U[pos[sl], cols]                         # (c, k)
+            out[:, sl] = np.einsum("tkq,tk->qt", r.weights[sl], gathered)
+
+    def result(self) -> Recorded:
+        return Recorded(maximum=self.maximum, minimum=self.minimum, history=self.history,
+                        readouts=tuple(self.reads))

@@ -1,0 +1,83 @@
+"""``bridgedyn run`` end to end on the small straight-beam example (one speed)."""
+
+import json
+
+import pytest
+import xarray as xr
+
+from bridgedyn.cli import main
+from bridgedyn.inputs import examples
+
+FILES = ["provenance.json", "results.nc", "scenario.toml", "summary.json"]
+
+
+@pytest.fixture(scope="module")
+def out(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("run") / "out"
+    status = main(["run", "straight-beam", "--speeds", "80", "--out", str(folder)])
+    return folder, status
+
+
+def test_run_writes_every_file_and_exits_0(out, capsys):
+    folder, status = out
+    assert status == 0
+    assert sorted(p.name for p in folder.iterdir() if p.is_file()) == FILES
+    assert len(list((folder / "figures").glob("*.png"))) == 7
+    summary = json.loads((folder / "summary.json").read_text())
+    run = summary["runs"][0]
+    assert (run["speed_kmh"], run["converged"], summary["trusted"]) == (80.0, True, True)
+    assert run["iterations"][0]["deviation_percent"] is None
+    assert (folder / "scenario.toml").read_text() != examples.text("straight-beam")  # speeds 80
+    with xr.open_dataset(folder / "results.nc") as ds:
+        assert ds["speed"].values.tolist() == [80.0]
+        assert ds["vertical_displacement"].attrs["units"] == "m"
+        assert "straight-beam" in ds.attrs["scenario_toml"]
+
+
+@pytest.mark.parametrize("speeds", ["0", "-5", "fast", "40,,60", "nan"])
+def test_bad_speeds_are_one_error_line_and_exit_2(speeds, tmp_path, capsys):
+    status = main(["run", "straight-beam", "--speeds", speeds, "--out", str(tmp_path / "o")])
+    err = capsys.readouterr().err
+    assert status == 2
+    assert err.startswith("error: --speeds = ") and err.count("\n") == 1
+    assert not (tmp_path / "o").exists()
+
+
+def test_unknown_scenario_is_exit_2(tmp_path, capsys):
+    status = main(["run", str(tmp_path / "missing.toml"), "--out", str(tmp_path / "o")])
+    assert status == 2
+    assert capsys.readouterr().err.count("\n") == 1
+
+
+@pytest.fixture(scope="module")
+def one_iteration(tmp_path_factory):
+    """The straight beam allowed a single iteration: eq. 10 cannot be checked, no convergence."""
+    folder = tmp_path_factory.mktemp("one")
+    text = examples.text("straight-beam").replace("max_iterations = 10", "max_iterations = 1")
+    assert "max_iterations = 1\n" in text
+    path = folder / "one.toml"
+    path.write_text(text)
+    return path
+
+
+def test_non_convergence_is_loud_and_exit_1(one_iteration, tmp_path, capsys):
+    status = main(["run", str(one_iteration), "--speeds", "80", "--out", str(tmp_path / "o"),
+                   "--no-figures", "--quiet"])
+    err = capsys.readouterr().err
+    assert status == 1
+    assert "WARNING" in err and "did not converge" in err
+    summary = json.loads((tmp_path / "o" / "summary.json").read_text())
+    assert summary["trusted"] is False and summary["runs"][0]["converged"] is False
+
+
+def test_interrupt_while_writing_leaves_no_result_file(one_iteration, tmp_path, monkeypatch):
+    def interrupted(result):
+        yield "deck_plan", None
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr("bridgedyn.results.figures.draw_all", interrupted)
+    monkeypatch.setattr("bridgedyn.results.store._save_png", lambda fig, p: p.write_bytes(b"x"))
+    status = main(["run", str(one_iteration), "--speeds", "80", "--out", str(tmp_path / "o"),
+                   "--quiet"])
+    assert status == 130
+    assert list((tmp_path / "o").rglob("*.*")) == []

@@ -1,0 +1,72 @@
+"""run_scenario: the orchestration of one scenario (straight-beam example, short runs)."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from bridgedyn.errors import InputError
+from bridgedyn.inputs.scenario import load_scenario
+from bridgedyn.run import RunProgress, road_extent, run_scenario
+
+
+def _fast(scenario, **analysis):
+    a = scenario.analysis.model_copy(update={"method": "moving-force", **analysis})
+    return scenario.model_copy(update={"analysis": a})
+
+
+@pytest.fixture(scope="module")
+def beam():
+    return load_scenario("straight-beam")
+
+
+def test_same_seed_same_numbers_other_seed_other_road(beam):
+    """The seed is the only randomness: equal seeds repeat bit for bit, another seed differs."""
+    sc = _fast(beam).with_speeds([80.0])
+    a, b = run_scenario(sc), run_scenario(sc)
+    np.testing.assert_array_equal(a.runs[0].iterations[0].contact_forces,
+                                  b.runs[0].iterations[0].contact_forces)
+    other = run_scenario(sc.model_copy(update={"seed": sc.seed + 1}))
+    assert not np.allclose(other.profile.elevation, a.profile.elevation)
+    assert (a.seed, a.version) == (sc.seed, __import__("bridgedyn").__version__)
+
+
+def test_progress_reports_each_iteration_then_done(beam):
+    events: list[RunProgress] = []
+    res = run_scenario(_fast(beam), speeds_kmh=[80.0], progress=events.append)
+    assert [(e.iteration, e.stage) for e in events] == [(1, "iteration"), (1, "done")]
+    assert res.runs[0].speed_kmh == 80.0 and res.runs[0].method == "moving-force"
+    assert res.converged
+
+
+def test_profile_covers_every_wheel_position(beam):
+    res = run_scenario(_fast(beam, approach_length=12.0, approach="rough"), speeds_kmh=[80.0])
+    run = res.runs[0]
+    assert res.profile.x[0] <= run.wheel_stations.min()
+    assert res.profile.x[-1] >= run.wheel_stations.max()
+    lo, hi = road_extent(res.scenario, res.bridge.deck_length, 6.0)
+    assert lo == pytest.approx(-(12.0 + 6.0 + 5.0), abs=1e-12) and hi > res.bridge.deck_length
+
+
+def test_scenario_without_bridge_is_an_input_error(beam):
+    with pytest.raises(InputError) as err:
+        run_scenario(beam.model_copy(update={"bridge": None}))
+    assert err.value.field == "bridge"
+
+
+def test_history_station_off_the_deck_names_its_index(beam):
+    with pytest.raises(InputError) as err:
+        run_scenario(_fast(beam, history_stations=[10.0, 31.0]), speeds_kmh=[80.0])
+    assert err.value.field == "analysis.history_stations[1]"
+
+
+def test_bad_speed_override_names_the_key(beam):
+    with pytest.raises(InputError) as err:
+        run_scenario(beam, speeds_kmh=[0.0])
+    assert err.value.field == "analysis.speeds_kmh[0]"
+
+
+def test_result_is_frozen(beam):
+    res = run_scenario(_fast(beam), speeds_kmh=[80.0])
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        res.seed = 1
