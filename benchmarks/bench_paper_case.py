@@ -57,9 +57,7 @@ def timed(fn, *args, repeat: int = 1, **kwargs):
 
 def paper_case(integrator: str, repeat: int):
     """Time the whole paper case (three speeds to convergence) with one integrator."""
-    sc = load_scenario(PAPER_CASE)
-    analysis = sc.analysis.model_copy(update={"integrator": integrator})
-    sc = sc.model_copy(update={"analysis": analysis})
+    sc = load_scenario(PAPER_CASE).with_analysis(integrator=integrator)
     return timed(run_scenario, sc, repeat=repeat)
 
 
@@ -127,24 +125,37 @@ def build_opensees(ops, bridge, a0: float, a1: float) -> None:
         ops.fix(int(i) + 1, *map(int, fm.restraints[i]))
     for i in np.flatnonzero(fm.node_masses.any(axis=1)):
         ops.mass(int(i) + 1, *map(float, fm.node_masses[i]))
-    if np.any(fm.shear_area_vertical > 0) or np.any(fm.shear_area_lateral > 0):
-        msg = "Timoshenko elements are not translated (their consistent masses differ)"
-        raise NotImplementedError(msg)
     if fm.lumped_mass:
         msg = "bridgedyn's HRZ lumped mass has no OpenSees equivalent"
         raise NotImplementedError(msg)
+    n_el = fm.elements.shape[0]
+    tag = n_el
     for e, (i, j) in enumerate(fm.elements):
         ops.geomTransf("Linear", e + 1, *map(float, asm.rotations[e, 2]))
         m, Im = float(fm.mass_per_length[e]), float(fm.rotational_mass_per_length[e])
-        A, J, G = float(fm.area[e]), float(fm.torsion_constant[e]), float(fm.G[e])
+        A, J, G, E = (float(fm.area[e]), float(fm.torsion_constant[e]), float(fm.G[e]),
+                      float(fm.E[e]))
+        Iv, Il = float(fm.inertia_vertical[e]), float(fm.inertia_lateral[e])
         J_eff = Im * A / m if m > 0 and Im > 0 else J
-        args = [A, float(fm.E[e]), G * J / J_eff, J_eff, float(fm.inertia_vertical[e]),
-                float(fm.inertia_lateral[e]), e + 1]
         mass = ["-mass", m, "-cMass"] if m > 0 else []
-        ops.element("elasticBeamColumn", e + 1, int(i) + 1, int(j) + 1, *args, *mass)
+        nodes = (int(i) + 1, int(j) + 1)
+        Asv, Asl = float(fm.shear_area_vertical[e]), float(fm.shear_area_lateral[e])
+        if Asv == 0.0 and Asl == 0.0:
+            ops.element("elasticBeamColumn", e + 1, *nodes, A, E, G * J / J_eff, J_eff, Iv, Il,
+                        e + 1, *mass)
+            continue
+        # Timoshenko: the shear-flexible stiffness from ElasticTimoshenkoBeam3d (massless; a
+        # zero shear area means rigid in shear), the Euler-Bernoulli consistent mass that
+        # bridgedyn uses from a parallel ElasticBeam3d of negligible stiffness (1e-30).
+        big = 1e30 * A
+        ops.element("ElasticTimoshenkoBeam", e + 1, *nodes, E, G, A, J, Iv, Il,
+                    Asl if Asl > 0 else big, Asv if Asv > 0 else big, e + 1)
+        if m > 0:
+            tag += 1
+            ops.element("elasticBeamColumn", tag, *nodes, A, 1e-30 * E, 1e-30 * G * J / J_eff,
+                        J_eff, Iv, Il, e + 1, *mass)
     for master, slave in fm.rigid_links:
         ops.rigidLink("beam", int(master) + 1, int(slave) + 1)
-    tag = fm.elements.shape[0]
     mat = 0
     for c, (i, j) in enumerate(fm.connectors):
         if np.linalg.norm(fm.nodes[j] - fm.nodes[i]) > 1e-9:
@@ -204,7 +215,10 @@ def apply_loads(ops, bridge, F: sp.csc_matrix, dt: float) -> int:
 
 
 def opensees_transient(ops, bridge, F, dt, a0, a1, where, system: str):
-    """Build, load and integrate in OpenSees; (analysis time [s], set-up time [s], u (n_rec, n_t))."""
+    """Build, load and integrate in OpenSees.
+
+    Returns (analysis time [s], set-up time [s], u (n_rec, n_t) [m]).
+    """
     t0 = time.perf_counter()
     build_opensees(ops, bridge, a0, a1)
     apply_loads(ops, bridge, F, dt)

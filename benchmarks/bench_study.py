@@ -11,7 +11,8 @@ Usage::
 
     python benchmarks/bench_study.py                  # the paper's bridge, 200 runs
     python benchmarks/bench_study.py --runs 60 --base straight-beam
-    python benchmarks/bench_study.py --synthetic      # engine only: a Newmark run of ~0.3 s
+    python benchmarks/bench_study.py --synthetic      # engine only: a Newmark run of ~0.1 s
+    python benchmarks/bench_study.py --synthetic --runs 2000 --steps 50 --workers 2  # memory
 
 The study is a Monte Carlo of ``--runs`` runs: speed drawn from 20-100 km/h
 in steps of 10, a new road for each run, the iterative method with modal
@@ -22,19 +23,22 @@ from __future__ import annotations
 
 import argparse
 import os
+import subprocess
 import sys
 import tempfile
 import time
+from contextlib import contextmanager
+from functools import partial
 
 import numpy as np
 import psutil
 
 
-def synthetic_run(scenario_dict: dict, speed_kmh: float, seed: int) -> dict:
+def synthetic_run(scenario_dict: dict, speed_kmh: float, seed: int, *, n_t: int = 1500) -> dict:
     """A run-sized computation without the end-to-end run: Newmark on a 200-DOF chain."""
     from bridgedyn.solvers.newmark import Newmark
 
-    n, n_t = 200, 1500
+    n = 200
     rng = np.random.default_rng(seed)
     k = 1.0e4 * (2 * np.eye(n) - np.eye(n, k=1) - np.eye(n, k=-1))
     m = np.eye(n)
@@ -53,11 +57,31 @@ def _study(base: str, runs: int) -> dict:
             "grid": {"analysis.speeds_kmh": {"start": 20, "stop": 100, "step": 10}}}
 
 
-def _measure(plan, n_workers: int, run_function) -> dict:
-    from distributed import LocalCluster
+_CLUSTER = """
+import sys
+from distributed import LocalCluster
+from bridgedyn.study.execute import SINGLE_THREAD_ENV
+with LocalCluster(n_workers=int(sys.argv[1]), threads_per_worker=1, processes=True,
+                  dashboard_address=":0", env=SINGLE_THREAD_ENV) as cluster:
+    print(cluster.scheduler_address, flush=True)
+    sys.stdin.read()
+"""
 
+
+@contextmanager
+def _cluster(n_workers: int):
+    """A local cluster in its own process, so that the client's memory is the client's alone."""
+    proc = subprocess.Popen([sys.executable, "-c", _CLUSTER, str(n_workers)],
+                            stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+    try:
+        yield proc.stdout.readline().strip()
+    finally:
+        proc.stdin.close()
+        proc.wait(timeout=60)
+
+
+def _measure(plan, n_workers: int, run_function) -> dict:
     from bridgedyn.study import run_study
-    from bridgedyn.study.execute import SINGLE_THREAD_ENV
 
     client_proc = psutil.Process()
     stamps, rss = [], []
@@ -66,10 +90,8 @@ def _measure(plan, n_workers: int, run_function) -> dict:
         stamps.append(time.perf_counter())
         rss.append(client_proc.memory_info().rss / 2**20)
 
-    with tempfile.TemporaryDirectory() as out, LocalCluster(
-            n_workers=n_workers, threads_per_worker=1, processes=True, dashboard_address=":0",
-            env=SINGLE_THREAD_ENV) as cluster:
-        outcome = run_study(plan, out, scheduler=cluster.scheduler_address, progress=progress,
+    with tempfile.TemporaryDirectory() as out, _cluster(n_workers) as address:
+        outcome = run_study(plan, out, scheduler=address, progress=progress,
                             run_function=run_function)
     t = np.array(stamps[1:])  # the first call is the start, before any run
     warm = min(2 * n_workers, len(t) - 2)
@@ -88,6 +110,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--base", default="anhanguera-900", help="base scenario (example or path)")
     ap.add_argument("--synthetic", action="store_true",
                     help="a synthetic Newmark run instead of the end-to-end run")
+    ap.add_argument("--steps", type=int, default=1500,
+                    help="time steps of the synthetic run (its cost)")
     ap.add_argument("--workers", default="1,2", help="worker counts to compare")
     args = ap.parse_args(argv)
 
@@ -95,7 +119,7 @@ def main(argv: list[str] | None = None) -> int:
     from bridgedyn.study.execute import run_one
 
     plan = plan_study(_study("straight-beam" if args.synthetic else args.base, args.runs))
-    run_function = synthetic_run if args.synthetic else run_one
+    run_function = partial(synthetic_run, n_t=args.steps) if args.synthetic else run_one
     print(f"study: {len(plan.runs)} runs, base {plan.study.base}, "
           f"{'synthetic run' if args.synthetic else 'end-to-end run (iterative, modal)'}; "
           f"{os.cpu_count()} cores")

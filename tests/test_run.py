@@ -11,8 +11,7 @@ from bridgedyn.run import RunProgress, road_extent, run_scenario
 
 
 def _fast(scenario, **analysis):
-    a = scenario.analysis.model_copy(update={"method": "moving-force", **analysis})
-    return scenario.model_copy(update={"analysis": a})
+    return scenario.with_analysis(method="moving-force", **analysis)
 
 
 @pytest.fixture(scope="module")

@@ -96,7 +96,8 @@ class RunResult:
         return all(r.converged for r in self.runs)
 
 
-def road_extent(scenario: Scenario, deck_length: float, vehicle_length: float) -> tuple[float, float]:
+def road_extent(scenario: Scenario, deck_length: float,
+                vehicle_length: float) -> tuple[float, float]:
     """Stations [m] from which and to which the road profile must exist for every speed.
 
     Covers the approach road before either deck end (the direction may be
@@ -170,7 +171,8 @@ def run_scenario(scenario: Scenario, *, speeds_kmh: list[float] | None = None,
 
 def _reporter(progress, speed_kmh: float, k: int, n_speeds: int):
     def report(iteration: int, deviation_percent: float | None = None, *_args, **_kw) -> None:
-        progress(RunProgress(speed_kmh, k, n_speeds, int(iteration), deviation_percent, "iteration"))
+        progress(RunProgress(speed_kmh, k, n_speeds, int(iteration), deviation_percent,
+                             "iteration"))
 
     return report
 

@@ -187,3 +187,37 @@ def test_eccentric_bearings_and_pier_geometry():
     assert (top - deck) @ ey == pytest.approx(0.9)
     assert (top - deck) @ ez == pytest.approx(-(3.0 - 1.2))
     assert bm.frame.nodes[sup.pier_nodes[-1]][2] == pytest.approx(top[2] - 10.0)
+
+
+def test_foundation_springs_soften_and_converge_to_the_fixed_base():
+    """Very stiff base springs reproduce the fixed base (1e-4); soft rotational springs
+    lower the longitudinal sway mode of the deck on its fixed-bearing pier."""
+    def longitudinal(base):
+        d = two_span_curved()
+        d["supports"][1]["pier"]["base"] = base
+        modes = build(d).modes(8)
+        k = next(i for i, t in enumerate(modes.types) if t.startswith("longitudinal"))
+        return modes.frequencies_hz[k]
+
+    fixed = longitudinal("fixed")
+    stiff = longitudinal({"rotation_x": 1e13, "rotation_y": 1e13})
+    soft = longitudinal({"rotation_x": 1e5, "rotation_y": 1e5})
+    assert stiff == pytest.approx(fixed, rel=1e-4)
+    assert soft < 0.9 * fixed
+
+
+def test_superelevation_rolls_the_deck_and_the_section_axes():
+    """6 % cross slope: elements rolled by atan(0.06); a vertical midspan load P on the
+    (statically determinate) fork-supported span gives the moment P L / 4 about the
+    horizontal axis, i.e. M_vertical = cos(a) P L / 4 and M_lateral = sin(a) P L / 4 in
+    the rolled section axes."""
+    d = copy.deepcopy(SIMPLE)
+    d["superelevation"] = 0.06
+    bm = build(d)
+    a = np.arctan(0.06)
+    assert np.allclose(bm.frame.roll[bm.deck_elements], a)
+    P = 100.0
+    u = static(bm.assembly, bm.load_operator(L / 2) @ np.array([0, 0, -P, 0, 0, 0.0]))
+    S = bm.section_forces(L / 2, u)
+    assert S[4] == pytest.approx(np.cos(a) * P * L / 4, rel=1e-6)
+    assert S[5] == pytest.approx(np.sin(a) * P * L / 4, rel=1e-6)

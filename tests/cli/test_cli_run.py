@@ -28,6 +28,10 @@ def test_run_writes_every_file_and_exits_0(out, capsys):
     assert (run["speed_kmh"], run["converged"], summary["trusted"]) == (80.0, True, True)
     assert run["iterations"][0]["deviation_percent"] is None
     assert (folder / "scenario.toml").read_text() != examples.text("straight-beam")  # speeds 80
+    prov = json.loads((folder / "provenance.json").read_text())
+    assert prov["command"] == ["bridgedyn", "run", "straight-beam", "--out", str(folder),
+                               "--speeds", "80"]
+    assert prov["seed"] == 2017
     with xr.open_dataset(folder / "results.nc") as ds:
         assert ds["speed"].values.tolist() == [80.0]
         assert ds["vertical_displacement"].attrs["units"] == "m"

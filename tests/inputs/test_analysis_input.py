@@ -45,14 +45,6 @@ def test_speed_given_twice_is_rejected():
         validate(AnalysisInput, {"speeds_kmh": [40, 60, 40]}, "analysis")
 
 
-def test_with_speeds_validates():
-    a = AnalysisInput().with_speeds([50.0])
-    assert a.speeds_kmh == [50.0]
-    with pytest.raises(InputError) as err:
-        AnalysisInput().with_speeds([50.0, 0.0])
-    assert err.value.field == "analysis.speeds_kmh[1]"
-
-
 def test_toml_round_trip_of_every_field():
     a = AnalysisInput(speeds_kmh=[30.5], dt=0.002, history_stations=[10.0, 20.0],
                       newmark={"beta": 0.3, "gamma": 0.6, "alpha": -0.1}, direction="reverse")
@@ -64,3 +56,17 @@ def test_toml_round_trip_of_every_field():
 def test_toml_writer_quotes_odd_keys_and_strings():
     data = {"a b": 'say "hi"\n', "t": {"x": [1, 2.5, True]}, "arr": [{"k": 1}, {"k": 2}]}
     assert tomllib.loads(toml_text.dumps(data)) == data
+
+
+def test_to_options_carries_every_iteration_setting():
+    a = AnalysisInput(tolerance_percent=0.5, max_iterations=4, relaxation=0.7,
+                      irregularity_from="wheels", load_mode="consistent", integrator="modal",
+                      n_modes=12, dt=0.002, start_from="self-weight", history_stations=[5.0],
+                      newmark={"alpha": -0.05})
+    o = a.to_options()
+    assert (o.tolerance_percent, o.max_iterations, o.relaxation) == (0.5, 4, 0.7)
+    assert (o.irregularity_from, o.load_mode, o.integrator) == ("wheels", "consistent", "modal")
+    assert (o.n_modes, o.dt, o.start_from, o.history_stations) == (12, 0.002, "self-weight", (5.0,))
+    assert (o.beta, o.gamma, o.alpha) == (None, None, -0.05)
+    assert a.path_options() == {"lane_offset": 3.15, "direction": "forward", "entry_station": None,
+                                "approach_length": 0.0, "approach": "smooth"}

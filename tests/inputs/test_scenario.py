@@ -91,3 +91,16 @@ def test_relative_profile_csv_is_found_beside_the_scenario(tmp_path):
                     '[road]\nprofile_csv = "road.csv"\n')
     sc = load_scenario(path)
     assert sc.road.profile_csv == str(tmp_path / "sub" / "road.csv")
+
+
+def test_with_analysis_validates_and_forgets_the_file_text():
+    sc = load_scenario("straight-beam")
+    faster = sc.with_speeds([50.0]).with_analysis(integrator="modal")
+    assert (faster.analysis.speeds_kmh, faster.analysis.integrator) == ([50.0], "modal")
+    assert "integrator = \"modal\"" in faster.toml()
+    with pytest.raises(InputError) as err:
+        sc.with_speeds([50.0, 0.0])
+    assert err.value.field == "analysis.speeds_kmh[1]"
+    with pytest.raises(InputError) as err:
+        sc.with_analysis(load_mode="everywhere")
+    assert err.value.field == "analysis.load_mode"

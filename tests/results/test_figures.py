@@ -37,3 +37,13 @@ def test_support_labels_run_from_e1_to_e2():
 def test_station_titles_name_the_span(result):
     fig = figures.station_histories(result.runs[0], "moment", result.bridge)
     assert fig.axes[0].get_title(loc="left") == "span 1, s = 10.0 m"
+
+
+def test_rerun_at_other_speeds_removes_the_old_speed_figures(result, tmp_path):
+    old = tmp_path / "figures" / "spectrum_40kmh.png"
+    old.parent.mkdir()
+    old.write_bytes(b"old")
+    mine = tmp_path / "figures" / "my_notes.png"
+    mine.write_bytes(b"user file")
+    store.write_run(result, tmp_path, command=["test"])
+    assert not old.exists() and mine.exists()

@@ -12,7 +12,10 @@ def test_table3_reference_values_as_printed():
 
 
 def test_table4_one_to_three_is_the_product_of_the_steps():
-    """Table 4's 1-3 row follows from 1-2 and 2-3: (1+a)(1+b)-1, to the printed rounding (0.06 %)."""
+    """Table 4's 1-3 row is (1+a)(1+b)-1 of the 1-2 and 2-3 rows, to the printed rounding (0.06 %).
+
+    Eq. 10 is a ratio of SRSS norms, so ratios multiply; the tolerance covers the two-decimal print.
+    """
     for rows in tables.PAPER_DEVIATIONS.values():
         a, b = rows[(1, 2)] / 100, rows[(2, 3)] / 100
         assert 100 * ((1 + a) * (1 + b) - 1) == pytest.approx(rows[(1, 3)], abs=0.06)
@@ -28,11 +31,12 @@ def test_table5_has_four_curved_spans_per_speed_and_iteration():
 
 
 def test_table3_rendering_puts_ours_beside_the_paper():
-    t = tables.table3([0.5, 0.6], ["vertical bending", "torsion"], [1.7], ["bounce"])
-    assert t.columns[:5] == ("Mode", "Bridge [Hz]", "Bridge mode", "Paper [Hz]", "Paper mode")
-    assert t.rows[0][:4] == ("1", "0.50", "vertical bending", "0.47")
-    assert t.rows[1][5] == "—"  # no second vehicle mode given
-    text = t.to_text()
+    b, v = tables.table3([0.5, 0.6], ["vertical bending", "torsion"], [1.7], ["bounce"])
+    assert b.columns == ("Mode", "Bridge [Hz]", "Bridge mode", "Paper [Hz]", "Paper mode")
+    assert b.rows[0] == ("1", "0.50", "vertical bending", "0.47", "vertical bending")
+    assert v.rows[1][1:3] == ("—", "")  # no second vehicle mode given
+    assert v.rows[5][3] == "10.40"
+    text = v.to_text()
     assert "Table 3" in text and "10.40" in text
 
 

@@ -38,7 +38,7 @@ def test_summary_has_every_contract_key(result):
     assert s["warnings"] == ["80 km/h: did not converge in 2 iterations"]
     r0, r1 = s["runs"]
     assert (r0["speed_kmh"], r0["converged"], r1["converged"]) == (40.0, True, False)
-    assert [it["deviation_percent"] for it in r0["iterations"]][0] is None
+    assert r0["iterations"][0]["deviation_percent"] is None
     assert r0["iterations"][1]["deviation_percent"] == pytest.approx(5.0, rel=1e-12)
     span = r0["iterations"][2]["spans"][1]
     assert span["max_displacement_m"] == pytest.approx(0.02 * 1.0505, rel=1e-12)
@@ -68,7 +68,7 @@ def test_netcdf_round_trip_keeps_dims_units_and_scenario(result, tmp_path):
         assert ds["speed"].attrs["units"] == "km/h"
         assert ds["t"].attrs["units"] == "s"
         assert ds.attrs["seed"] == 7
-        assert 'name = "arrays"' in ds.attrs["scenario_toml"] or "arrays" in ds.attrs["scenario_toml"]
+        assert 'name = "arrays"' in ds.attrs["scenario_toml"]
         # The slower run is padded with NaN beyond its own length.
         assert int(ds["n_time"].sel(speed=80.0)) == 151
         assert np.isnan(ds["t"].sel(speed=80.0).values[151:]).all()

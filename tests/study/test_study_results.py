@@ -99,3 +99,18 @@ def test_report_writes_figures_and_tables(tmp_path):
     assert all(p.stat().st_size > 0 for p in paths)
     text = (tmp_path / "report" / "summary.md").read_text()
     assert "1 failed" in text and "RuntimeError: boom" in text
+
+
+def test_decimated_histories_are_stored_and_consolidated(tmp_path):
+    plan, _ = _fill(tmp_path, n_per_speed=1, fail=())
+    t = np.linspace(0, 1, 5)
+    rec = read_run(run_file(tmp_path, 0))
+    rec.update(status="ok", history_time=t, history_stations=np.array([10.0, 30.0]),
+               history_displacement=np.vstack([t, 2 * t]), history_moment=np.vstack([t, t]))
+    write_run(tmp_path, rec)
+    back = read_run(run_file(tmp_path, 0))
+    np.testing.assert_array_equal(back["history_displacement"][1], 2 * t)
+    ds = consolidate(tmp_path)
+    assert ds["history_displacement"].shape == (len(plan.runs), 2, 5)
+    np.testing.assert_array_equal(ds["history_time"].sel(run=0), t)
+    assert np.isnan(ds["history_displacement"].sel(run=1)).all()

@@ -48,7 +48,7 @@ class Segment:
         return 0.0 if np.isinf(self.radius) else 1.0 / self.radius
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Alignment:
     """A chain of segments with a constant grade and a superelevation law.
 

@@ -10,8 +10,9 @@ The 'unifilar' model of the paper (section 2.2, Fig. 7):
   *bottom* node (rigidly linked to the pier top, or fixed at an abutment),
   joined by a connector with the bearing's six conditions in the deck frame of
   the support. A "fixed" DOF is a stiff spring (``bearing_stiffness``, default
-  1e3 times the largest axial element stiffness EA/L), so its force, and so
-  the support reaction, can be read from the displacements; "free" is 0;
+  1e3 times the largest axial element stiffness EA/L; rotations 1e3 times the
+  largest 4EI/L), so its force, and so the support reaction, can be read from
+  the displacements; "free" is 0;
 * piers as vertical frame elements from the pier top down to a fixed base or
   to foundation springs (a connector to a fixed ground node);
 * at an expansion joint the deck has two nodes at the same station, each on
@@ -26,6 +27,7 @@ from __future__ import annotations
 
 import itertools
 import math
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -111,7 +113,6 @@ def build_bridge(inp, *, prefix: str = "bridge") -> BridgeModel:
     """
     h = inp.element_length if inp.element_length is not None else inp.default_element_length()
     deck_mat = inp.material.build()
-    sdl_mass = inp.superimposed_dead_load / GRAVITY
     sections = {name: s.build(deck_mat.density) for name, s in inp.sections.items()}
     laws = _span_sections(inp, sections)
     segs = tuple(Segment(s.length, (s.radius if s.turn == "left" else -s.radius)
@@ -123,32 +124,66 @@ def build_bridge(inp, *, prefix: str = "bridge") -> BridgeModel:
     spans = tuple((float(a), float(b)) for a, b in itertools.pairwise(bounds))
 
     fb = _Frame()
-    deck_nodes, deck_st, deck_span, deck_el, deck_el_st = [], [], [], [], []
-    support_deck: list[list[int]] = [[] for _ in inp.supports]
+    deck = _add_deck(inp, fb, align, laws, spans, h, deck_mat, inp.superimposed_dead_load / GRAVITY)
+    supports = _add_supports(inp, fb, align, laws, spans, deck.support_nodes, h)
+    # Stiffness of a "fixed" bearing DOF: far above every element's own stiffness.
+    length = np.array([np.linalg.norm(fb.nodes[j] - fb.nodes[i]) for i, j in fb.el])
+    E = np.array([p["E"] for p in fb.props])
+    axial = E * np.array([p["area"] for p in fb.props]) / length
+    bending = 4.0 * E * np.array([max(p["inertia_vertical"], p["inertia_lateral"])
+                                  for p in fb.props]) / length
+    k_fix = (inp.bearing_stiffness if inp.bearing_stiffness is not None
+             else RIGID_FACTOR * axial.max(), RIGID_FACTOR * bending.max())
+    frame = _frame_model(fb, k_fix, inp.lumped_mass, prefix)
+    assembly = assemble(frame)
+    joints = tuple(spans[k][0] for k in range(1, len(spans)) if inp.supports[k].joint)
+    return BridgeModel(
+        assembly=assembly, frame=frame, alignment=align, spans=spans,
+        deck_length=float(bounds[-1]), deck_nodes=np.array(deck.nodes),
+        deck_stations=np.array(deck.stations), deck_node_span=np.array(deck.node_span),
+        deck_elements=np.array(deck.elements), deck_element_stations=np.array(deck.el_stations),
+        joints=joints, supports=supports, span_sections=laws,
+        node_frames=np.array(fb.frames), damping_ratio=inp.damping.ratio,
+        damping_modes=tuple(inp.damping.modes))
+
+
+@dataclass
+class _Deck:
+    """Deck nodes and elements in station order, and the deck node(s) at each support."""
+
+    nodes: list[int] = field(default_factory=list)
+    stations: list[float] = field(default_factory=list)
+    node_span: list[int] = field(default_factory=list)
+    elements: list[int] = field(default_factory=list)
+    el_stations: list[tuple[float, float]] = field(default_factory=list)
+    support_nodes: list[list[int]] = field(default_factory=list)
+
+
+def _add_deck(inp, fb: _Frame, align, laws, spans, h, deck_mat, sdl_mass) -> _Deck:
+    """Deck chords span by span; a node is shared at a support unless it has a joint."""
+    deck = _Deck(support_nodes=[[] for _ in inp.supports])
     up = np.array([0.0, 0.0, 1.0])
     for k, (a, b) in enumerate(spans):
         n_el = max(1, math.ceil((b - a) / h - 1e-9))
         st = np.linspace(a, b, n_el + 1)
         pos, frames = align.position(st), align.frame(st)
         if k > 0 and not inp.supports[k].joint:
-            first = deck_nodes[-1]
-            deck_span[-1] = k
+            prev = deck.nodes[-1]
+            deck.node_span[-1] = k
         else:
-            first = fb.node(pos[0], frames[0])
-            deck_nodes.append(first)
-            deck_st.append(a)
-            deck_span.append(k)
-        support_deck[k].append(first)
-        prev = first
+            prev = fb.node(pos[0], frames[0])
+            deck.nodes.append(prev)
+            deck.stations.append(a)
+            deck.node_span.append(k)
+        deck.support_nodes[k].append(prev)
         mids = 0.5 * (st[:-1] + st[1:])
         roll = align.superelevation_angle(mids)
         for e in range(n_el):
             node = fb.node(pos[e + 1], frames[e + 1])
-            deck_nodes.append(node)
-            deck_st.append(st[e + 1])
-            deck_span.append(k)
-            xi = (mids[e] - a) / (b - a)
-            sec = laws[k].at(xi)
+            deck.nodes.append(node)
+            deck.stations.append(st[e + 1])
+            deck.node_span.append(k)
+            sec = laws[k].at((mids[e] - a) / (b - a))
             m, rot = _deck_masses(sec, sdl_mass)
             fb.element(prev, node, up, E=deck_mat.E, G=deck_mat.G, area=sec.area,
                        inertia_vertical=sec.inertia_vertical,
@@ -158,31 +193,11 @@ def build_bridge(inp, *, prefix: str = "bridge") -> BridgeModel:
                        shear_area_lateral=sec.shear_area_lateral,
                        mass_per_length=m, rotational_mass_per_length=rot,
                        roll=float(roll[e]))
-            deck_el.append(len(fb.el) - 1)
-            deck_el_st.append((st[e], st[e + 1]))
+            deck.elements.append(len(fb.el) - 1)
+            deck.el_stations.append((st[e], st[e + 1]))
             prev = node
-        support_deck[k + 1].append(prev)
-
-    supports = _add_supports(inp, fb, align, laws, spans, support_deck, h)
-    # Stiffness of a "fixed" bearing DOF: far above every element's own stiffness.
-    length = np.array([np.linalg.norm(fb.nodes[j] - fb.nodes[i]) for i, j in fb.el])
-    E = np.array([p["E"] for p in fb.props])
-    axial = E * np.array([p["area"] for p in fb.props]) / length
-    bending = 4.0 * E * np.array([max(p["inertia_vertical"], p["inertia_lateral"])
-                                  for p in fb.props]) / length
-    k_fix = (inp.bearing_stiffness if inp.bearing_stiffness is not None
-             else RIGID_FACTOR * axial.max(), RIGID_FACTOR * bending.max())
-    frame = _frame_model(fb, k_fix, inp.lumped_mass)
-    assembly = assemble(frame)
-    joints = tuple(spans[k][0] for k in range(1, len(spans)) if inp.supports[k].joint)
-    return BridgeModel(
-        assembly=assembly, frame=frame, alignment=align, spans=spans,
-        deck_length=float(bounds[-1]), deck_nodes=np.array(deck_nodes),
-        deck_stations=np.array(deck_st), deck_node_span=np.array(deck_span),
-        deck_elements=np.array(deck_el), deck_element_stations=np.array(deck_el_st),
-        joints=joints, supports=supports, span_sections=laws,
-        node_frames=np.array(fb.frames), damping_ratio=inp.damping.ratio,
-        damping_modes=tuple(inp.damping.modes))
+        deck.support_nodes[k + 1].append(prev)
+    return deck
 
 
 def _bearing_depth(sup, laws, k_side: int, end: float) -> float:
@@ -262,7 +277,8 @@ def _add_pier(fb: _Frame, pier, top_x, frame, h) -> list[int]:
     return nodes
 
 
-def _frame_model(fb: _Frame, k_fix: tuple[float, float], lumped: bool) -> FrameModel:
+def _frame_model(fb: _Frame, k_fix: tuple[float, float], lumped: bool,
+                 prefix: str) -> FrameModel:
     n = len(fb.nodes)
     restraints = np.zeros((n, 6), bool)
     restraints[fb.fixed] = True
@@ -286,4 +302,4 @@ def _frame_model(fb: _Frame, k_fix: tuple[float, float], lumped: bool) -> FrameM
                           connector_frames=np.array(fb.con_frame).reshape(-1, 3, 3),
                           lumped_mass=lumped, **props)
     except InputError as exc:  # pragma: no cover - the input checks should catch these first
-        raise InputError(f"bridge (frame {exc.field})", exc.value, exc.allowed) from None
+        raise InputError(f"{prefix} (frame {exc.field})", exc.value, exc.allowed) from None

@@ -50,7 +50,7 @@ from bridgedyn.errors import InputError
 from bridgedyn.units import G as GRAVITY
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class DeckPoint:
     """Geometry of the deck axis at one station.
 
@@ -84,7 +84,7 @@ class DeckPoint:
     span: int
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class SupportInfo:
     """One support (abutment or pier) of the built model.
 
@@ -113,7 +113,7 @@ class SupportInfo:
     frame: np.ndarray
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class BridgeModel:
     """An assembled bridge with deck-level operators (see the module docstring).
 

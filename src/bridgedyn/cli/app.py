@@ -45,7 +45,8 @@ def main(argv: list[str] | None = None) -> int:
     _load_commands()
     args = sys.argv[1:] if argv is None else list(argv)
     try:
-        app(args=args, prog_name="bridgedyn", standalone_mode=False)
+        # Without standalone mode, Typer/Click return a command's typer.Exit code instead of raising.
+        status = app(args=args, prog_name="bridgedyn", standalone_mode=False)
     except InputError as exc:
         typer.echo(f"error: {exc}", err=True)
         return 2
@@ -57,4 +58,4 @@ def main(argv: list[str] | None = None) -> int:
     except click.ClickException as exc:
         typer.echo(f"error: {exc.format_message()}", err=True)
         return 2
-    return 0
+    return status if isinstance(status, int) else 0

@@ -47,9 +47,16 @@ def bridge_modes_payload(bridge: BridgeModel, n_modes: int) -> dict[str, Any]:
     }
 
 
+def _broken(bridge: BridgeModel, values: np.ndarray) -> np.ndarray:
+    """Per-deck-node values with a NaN row inserted at each joint (plots break there)."""
+    values = np.asarray(values, dtype=float)
+    cut = np.flatnonzero(np.diff(bridge.deck_stations) == 0.0) + 1
+    return np.insert(values, cut, np.nan, axis=0)
+
+
 def _plan(ax, bridge: BridgeModel) -> None:
     """Deck axis, supports, piers and joints in plan."""
-    x = bridge.frame.nodes[bridge.deck_nodes]
+    x = _broken(bridge, bridge.frame.nodes[bridge.deck_nodes])
     ax.plot(x[:, 0], x[:, 1], "-", color="0.3", lw=1.5, label="deck axis")
     for sup in bridge.supports:
         p = bridge.frame.nodes[sup.deck_nodes[0]]
@@ -76,20 +83,22 @@ def _mode_figure(plt, bridge: BridgeModel, modes, k: int):
     u = bridge.assembly.full(modes.phi[:, k])
     dn = bridge.deck_nodes
     R = bridge.node_frames[dn]
-    loc = np.einsum("nij,nj->ni", R, u[dn, :3])
-    x = bridge.frame.nodes[dn]
+    loc = _broken(bridge, np.einsum("nij,nj->ni", R, u[dn, :3]))
+    x = _broken(bridge, bridge.frame.nodes[dn])
+    ug = _broken(bridge, u[dn, :3])
+    st = _broken(bridge, bridge.deck_stations)
     scale = 0.08 * bridge.deck_length / max(np.abs(u[dn, :3]).max(), 1e-12)
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(9, 7))
     a1.plot(x[:, 0], x[:, 1], "-", color="0.75", lw=1)
-    a1.plot(x[:, 0] + scale * u[dn, 0], x[:, 1] + scale * u[dn, 1], "-", color="C0")
+    a1.plot(x[:, 0] + scale * ug[:, 0], x[:, 1] + scale * ug[:, 1], "-", color="C0")
     a1.set_aspect("equal", adjustable="datalim")
     a1.set_title(f"mode {k + 1}: {modes.frequencies_hz[k]:.3f} Hz, {modes.types[k]} (plan)")
     a1.set_xlabel("X [m]")
     a1.set_ylabel("Y [m]")
     a2.axhline(0.0, color="0.75", lw=1)
-    a2.plot(bridge.deck_stations, loc[:, 2], "-", color="C0", label="vertical")
-    a2.plot(bridge.deck_stations, loc[:, 1], "--", color="C1", label="lateral")
-    a2.plot(bridge.deck_stations, loc[:, 0], ":", color="C2", label="longitudinal")
+    a2.plot(st, loc[:, 2], "-", color="C0", label="vertical")
+    a2.plot(st, loc[:, 1], "--", color="C1", label="lateral")
+    a2.plot(st, loc[:, 0], ":", color="C2", label="longitudinal")
     for sup in bridge.supports:
         a2.axvline(sup.station, color="0.85", lw=0.8)
     a2.set_xlabel("station [m]")

@@ -64,7 +64,8 @@ class _ProgressBar:
             status = "converged" if event.converged else "NOT converged"
             self.progress.update(task, completed=self.max_iterations, status=status)
             return
-        dev = "" if event.deviation_percent is None else f", deviation {event.deviation_percent:+.2f} %"
+        d = event.deviation_percent
+        dev = "" if d is None else f", deviation {d:+.2f} %"
         self.progress.update(task, completed=min(event.iteration, self.max_iterations),
                              status=f"iteration {event.iteration}{dev}")
 
@@ -94,6 +95,7 @@ def run(
     """
     from rich.console import Console
     from rich.markup import escape
+    from rich.text import Text
 
     from bridgedyn.inputs.scenario import load_scenario
     from bridgedyn.results import store
@@ -115,11 +117,17 @@ def run(
         bar = _ProgressBar(err, sc.analysis.speeds_kmh, sc.analysis.max_iterations)
         with bar:
             result = run_scenario(sc, progress=bar)
-    store.write_run(result, out, figures=not no_figures, command=["bridgedyn", *sys.argv[1:]])
+    command = ["bridgedyn", "run", *([] if scenario is None else [scenario]), "--out", str(out),
+               *([] if speeds is None else ["--speeds", speeds]),
+               *(["--no-figures"] if no_figures else []), *(["--quiet"] if quiet else [])]
+    store.write_run(result, out, figures=not no_figures, command=command)
 
     if not quiet:
         for table in _tables(result, reference):
             console.print(table.to_rich())
+            if table.note:
+                console.print(Text(table.note, style="dim"))
+            console.print()
         console.print(f"results written to {out}/ ({store.RESULTS_FILE}, {store.SUMMARY_FILE}, "
                       f"{store.SCENARIO_FILE}, {store.PROVENANCE_FILE}"
                       f"{'' if no_figures else ', figures/'})")
@@ -141,8 +149,8 @@ def _tables(result, reference: bool):
     out = []
     bm, vm = result.bridge_modes, result.vehicle_modes
     if bm is not None and vm is not None:
-        out.append(tables.table3(bm.frequencies_hz, bm.types, vm.frequencies_hz, vm.labels,
-                                 reference=reference))
+        out += tables.table3(bm.frequencies_hz, bm.types, vm.frequencies_hz, vm.labels,
+                             reference=reference)
     if any(len(r.iterations) > 1 for r in result.runs) or reference:
         out.append(tables.table4(result.runs, deviation_between, reference=reference))
     out.append(tables.table5(result.runs, reference=reference))

@@ -71,13 +71,18 @@ def study(
     stored and converged, 1 when some failed, did not converge or are
     missing, 2 for bad input.
     """
-    from bridgedyn.study import plan_study, run_study
+    from bridgedyn.study import plan_study, run_study, stored_indices
 
     fn = _import_function(run_function) if run_function else None
     plan = plan_study(study_file)
-    with _Bar() as bar:
-        outcome = run_study(plan, out, scheduler=scheduler, n_workers=workers, progress=bar,
-                            run_function=fn)
+    try:
+        with _Bar() as bar:
+            outcome = run_study(plan, out, scheduler=scheduler, n_workers=workers, progress=bar,
+                                run_function=fn)
+    except KeyboardInterrupt:
+        typer.echo(f"stopped: {len(stored_indices(out))} of {len(plan.runs)} runs stored in "
+                   f"{out}; run the same command to resume.", err=True)
+        raise typer.Exit(code=130) from None
     typer.echo(f"{outcome.total} runs planned: {outcome.resumed} already stored, "
                f"{outcome.ran} run now ({outcome.failed} failed, {outcome.not_converged} not "
                f"converged) in {outcome.elapsed_s:.1f} s; results in {out / 'study.nc'}")

@@ -14,7 +14,6 @@ from typing import Annotated, Any, Literal
 
 from pydantic import Field, field_validator
 
-from bridgedyn.errors import InputError
 from bridgedyn.inputs.base import Frozen
 
 #: A speed [km/h]: finite and > 0.
@@ -117,14 +116,6 @@ class AnalysisInput(Frozen):
                 raise ValueError(msg)
         return speeds
 
-    def with_speeds(self, speeds_kmh: list[float] | tuple[float, ...]) -> AnalysisInput:
-        """A copy with other speeds [km/h], validated (key path ``analysis.speeds_kmh``)."""
-        from bridgedyn.inputs.base import validate
-
-        data = self.model_dump()
-        data["speeds_kmh"] = list(speeds_kmh)
-        return validate(AnalysisInput, data, "analysis")
-
     def path_options(self) -> dict[str, Any]:
         """Keyword arguments describing the vehicle path (lane, direction, entry, approach)."""
         return {
@@ -156,15 +147,4 @@ class AnalysisInput(Frozen):
             "history_stations": (None if self.history_stations is None
                                  else tuple(self.history_stations)),
         }
-        return _build_options(IterationOptions, values)
-
-
-def _build_options(cls, values: dict[str, Any]):
-    """Construct ``cls`` from the fields it has; an unknown field is a programming error."""
-    import dataclasses
-
-    names = {f.name for f in dataclasses.fields(cls)}
-    missing = sorted(set(values) - names)
-    if missing:
-        raise InputError("analysis", missing, f"not supported by {cls.__name__} in this version")
-    return cls(**values)
+        return IterationOptions(**values)

@@ -76,7 +76,15 @@ class Scenario(Frozen):
 
     def with_speeds(self, speeds_kmh: list[float] | tuple[float, ...]) -> Scenario:
         """A copy running at other speeds [km/h] (validated as ``analysis.speeds_kmh``)."""
-        new = self.model_copy(update={"analysis": self.analysis.with_speeds(speeds_kmh)})
+        return self.with_analysis(speeds_kmh=list(speeds_kmh))
+
+    def with_analysis(self, **changes: Any) -> Scenario:
+        """A copy with some ``[analysis]`` keys changed, validated (key paths ``analysis.*``).
+
+        The copy's :meth:`toml` is written from its values (it no longer is the file read).
+        """
+        data = {**self.analysis.model_dump(), **changes}
+        new = self.model_copy(update={"analysis": validate(AnalysisInput, data, "analysis")})
         new._source_text = None
         return new
 

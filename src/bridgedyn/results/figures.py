@@ -50,7 +50,8 @@ def deck_plan(bridge, lane_offset: float = 0.0, direction: str = "forward"):
     lat = np.array([p.lateral[:2] for p in pts])
     ax.plot(xy[:, 0], xy[:, 1], "k-", lw=2.0, label="deck axis")
     path = xy + lane_offset * lat
-    ax.plot(path[:, 0], path[:, 1], "C3--", lw=1.2, label=f"vehicle path (offset {lane_offset:g} m)")
+    ax.plot(path[:, 0], path[:, 1], "C3--", lw=1.2,
+            label=f"vehicle path (offset {lane_offset:g} m)")
     k, step = len(path) // 2, (10 if direction == "forward" else -10)
     ax.annotate("", xy=path[k + step], xytext=path[k - step],
                 arrowprops={"arrowstyle": "->", "color": "C3", "lw": 1.5})
@@ -71,7 +72,8 @@ def deck_plan(bridge, lane_offset: float = 0.0, direction: str = "forward"):
     ax.set_xlabel("X [m]")
     ax.set_ylabel("Y [m]")
     n = len(bridge.spans)
-    ax.set_title(f"Deck plan: {n} span{'s' if n > 1 else ''}, deck length {bridge.deck_length:.1f} m")
+    ax.set_title(f"Deck plan: {n} span{'s' if n > 1 else ''}, "
+                 f"deck length {bridge.deck_length:.1f} m")
     handles, labels = ax.get_legend_handles_labels()
     unique = dict(zip(labels, handles, strict=True))
     ax.legend(unique.values(), unique.keys(), loc="best")
@@ -83,9 +85,13 @@ def roughness(profile, deck_length: float | None = None):
     """Road elevation [mm] under each wheel track along the road [m]."""
     fig, ax = _figure(size=(10.0, 4.0))
     ax = ax[0, 0]
-    for k in range(profile.elevation.shape[0]):
-        label = _TRACKS[k] if k < 2 else f"track {k}"
-        ax.plot(profile.x, 1e3 * profile.elevation[k], lw=0.7, label=label)
+    z = profile.elevation
+    if z.shape[0] == 2 and np.array_equal(z[0], z[1]):
+        ax.plot(profile.x, 1e3 * z[0], lw=0.7, label="left and right tracks (identical)")
+    else:
+        for k in range(z.shape[0]):
+            label = _TRACKS[k] if k < 2 else f"track {k}"
+            ax.plot(profile.x, 1e3 * z[k], lw=0.7, label=label)
     if deck_length is not None:
         for sb in (0.0, deck_length):
             ax.axvline(sb, color="k", ls=":", lw=1.0)

@@ -173,7 +173,17 @@ def write_run(result, out_dir: str | Path, *, figures: bool = True,
                 files.write_with(Path(FIGURES_DIR) / f"{name}.png",
                                  lambda p, fig=fig: _save_png(fig, p))
         written = files.targets
+    if figures:
+        _remove_stale_figures(Path(out_dir) / FIGURES_DIR, written)
     return written
+
+
+def _remove_stale_figures(folder: Path, written: tuple[Path, ...]) -> None:
+    """Delete per-speed figures of an earlier run (other speeds) that this run did not redraw."""
+    keep = {p.resolve() for p in written}
+    for p in folder.glob("*_*kmh.png"):
+        if p.resolve() not in keep:
+            p.unlink(missing_ok=True)
 
 
 def _save_png(fig, path: Path) -> None:

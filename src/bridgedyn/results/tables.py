@@ -76,13 +76,12 @@ class ComparisonTable:
     note: str = ""
 
     def to_rich(self):
-        """A :class:`rich.table.Table` of the cells."""
+        """A :class:`rich.table.Table` of the cells (the note is left to the caller)."""
         from rich.table import Table
         from rich.text import Text
 
         # Text objects, not markup: "[cm]" in a header is a unit, not a style.
-        table = Table(title=Text(self.title), caption=Text(self.note) if self.note else None,
-                      caption_justify="left")
+        table = Table(title=Text(self.title), title_justify="left")
         for i, col in enumerate(self.columns):
             table.add_column(Text(col), justify="left" if i == 0 else "right")
         for row in self.rows:
@@ -117,31 +116,39 @@ def _paper_speed(speed_kmh: float) -> float | None:
     return None
 
 
-def table3(bridge_frequencies_hz: Sequence[float], bridge_types: Sequence[str],
-           vehicle_frequencies_hz: Sequence[float], vehicle_labels: Sequence[str], *,
-           reference: bool = True, n: int = 6) -> ComparisonTable:
-    """Table 3: natural frequencies [Hz] of the bridge and the vehicle, ours and the paper's."""
+def _paper_mode(modes, k: int) -> list[str]:
+    return [_f(modes[k][1], 2), modes[k][2]] if k < len(modes) else [_DASH, _DASH]
+
+
+def _modes_table(title: str, what: str, frequencies_hz: Sequence[float], kinds: Sequence[str],
+                 paper: tuple[tuple[int, float, str], ...], reference: bool,
+                 n: int) -> ComparisonTable:
     rows = []
     for k in range(n):
-        bf = bridge_frequencies_hz[k] if k < len(bridge_frequencies_hz) else None
-        bt = bridge_types[k] if k < len(bridge_types) else ""
-        vf = vehicle_frequencies_hz[k] if k < len(vehicle_frequencies_hz) else None
-        vl = vehicle_labels[k] if k < len(vehicle_labels) else ""
-        row = [str(k + 1), _f(bf, 2), bt]
+        f = frequencies_hz[k] if k < len(frequencies_hz) else None
+        kind = kinds[k] if k < len(kinds) else ""
+        row = [str(k + 1), _f(f, 2), kind]
         if reference:
-            row += [_f(PAPER_BRIDGE_MODES[k][1], 2), PAPER_BRIDGE_MODES[k][2]] if k < 6 else [_DASH] * 2
-        row += [_f(vf, 2), vl]
-        if reference:
-            row += [_f(PAPER_VEHICLE_MODES[k][1], 2), PAPER_VEHICLE_MODES[k][2]] if k < 6 else [_DASH] * 2
+            row += _paper_mode(paper, k)
         rows.append(tuple(row))
-    cols = ["Mode", "Bridge [Hz]", "Bridge mode"]
+    cols = ["Mode", f"{what} [Hz]", f"{what} mode"]
     if reference:
         cols += ["Paper [Hz]", "Paper mode"]
-    cols += ["Vehicle [Hz]", "Vehicle mode"]
-    if reference:
-        cols += ["Paper [Hz]", "Paper mode"]
-    return ComparisonTable("Table 3: natural frequencies", tuple(cols), tuple(rows),
-                           f"Paper: {PAPER_SOURCE}, Table 3." if reference else "")
+    note = f"Paper: {PAPER_SOURCE}, Table 3." if reference else ""
+    return ComparisonTable(title, tuple(cols), tuple(rows), note)
+
+
+def table3(bridge_frequencies_hz: Sequence[float], bridge_types: Sequence[str],
+           vehicle_frequencies_hz: Sequence[float], vehicle_labels: Sequence[str], *,
+           reference: bool = True, n: int = 6) -> tuple[ComparisonTable, ComparisonTable]:
+    """Table 3: natural frequencies [Hz] and mode types, ours and the paper's.
+
+    Returns the bridge's and the vehicle's halves of the table.
+    """
+    return (_modes_table("Table 3: bridge natural frequencies", "Bridge", bridge_frequencies_hz,
+                         bridge_types, PAPER_BRIDGE_MODES, reference, n),
+            _modes_table("Table 3: vehicle natural frequencies", "Vehicle",
+                         vehicle_frequencies_hz, vehicle_labels, PAPER_VEHICLE_MODES, reference, n))
 
 
 def iteration_pairs(n_iterations: int) -> list[tuple[int, int]]:
@@ -180,7 +187,8 @@ def table4(runs, deviation_between, *, reference: bool = True) -> ComparisonTabl
     cols = ["Speed [km/h]", "Iterations", "Deviation [%]"]
     if reference:
         cols.append("Paper [%]")
-    note = "Deviation of eq. 10: SRSS of |FFT(F_z)| of the later iteration over the earlier, minus 1."
+    note = ("Deviation of eq. 10: SRSS of |FFT(F_z)| of the later iteration over the earlier, "
+            "minus 1.")
     if reference:
         note += f" Paper: {PAPER_SOURCE}, Table 4."
     return ComparisonTable("Table 4: deviation between iterations", tuple(cols), tuple(rows), note)

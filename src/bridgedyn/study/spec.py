@@ -168,6 +168,9 @@ class StudyInput(Frozen):
         if self.combine == "sample" and self.sample is None:
             msg = 'combine = "sample" needs sample = N (the number of runs)'
             raise ValueError(msg)
+        if self.combine == "sample" and self.replicates != 1:
+            msg = 'replicates needs combine = "product" (a sample draws every run anew)'
+            raise ValueError(msg)
         if self.combine == "product" and self.sample is not None:
             msg = 'sample = N needs combine = "sample"'
             raise ValueError(msg)

@@ -22,7 +22,8 @@ import json
 import os
 import re
 import tempfile
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -41,10 +42,10 @@ SPAN_VALUES: dict[str, str] = {
 }
 #: Decimated histories a record may carry: name -> (dimensions, unit).
 HISTORY_VALUES: dict[str, tuple[tuple[str, ...], str]] = {
-    "history_time": (("history_time",), "s"),
+    "history_time": (("history_point",), "s"),
     "history_stations": (("history_station",), "m"),
-    "history_displacement": (("history_station", "history_time"), "m"),
-    "history_moment": (("history_station", "history_time"), "kN*m"),
+    "history_displacement": (("history_station", "history_point"), "m"),
+    "history_moment": (("history_station", "history_point"), "kN*m"),
 }
 STUDY_FILE = "study.json"
 RUNS_DIR = "runs"
@@ -61,14 +62,36 @@ def netcdf_engine() -> str:
     return "h5netcdf"
 
 
+@contextmanager
+def _local_file_locks() -> Iterator[None]:
+    """Make xarray lock files in this process, not through a Dask cluster.
+
+    With a distributed Client active, xarray takes a cluster-wide lock per file
+    access, a round trip to the scheduler each: ~0.1 s per small file.
+    """
+    try:
+        import dask
+    except ImportError:
+        yield
+        return
+    with dask.config.set(scheduler="synchronous"):
+        yield
+
+
 def _write_atomic(ds: xr.Dataset, target: Path) -> None:
     fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
     os.close(fd)
     try:
-        ds.to_netcdf(tmp, engine=netcdf_engine())
+        with _local_file_locks():
+            ds.to_netcdf(tmp, engine=netcdf_engine())
         os.replace(tmp, target)
     finally:
         Path(tmp).unlink(missing_ok=True)
+
+
+def _load(path: Path) -> xr.Dataset:
+    with _local_file_locks():
+        return xr.load_dataset(path, engine=netcdf_engine())
 
 
 def _write_text_atomic(text: str, target: Path) -> None:
@@ -147,7 +170,7 @@ def write_run(out_dir: str | Path, record: Mapping[str, Any]) -> Path:
 
 def read_run(path: str | Path) -> dict[str, Any]:
     """The run record stored in ``path`` (inverse of :func:`write_run`)."""
-    ds = xr.load_dataset(path, engine=netcdf_engine())
+    ds = _load(Path(path))
     a = ds.attrs
     rec: dict[str, Any] = {k: ds[k].values for k in ds.data_vars}
     rec.update(index=int(a["index"]), status=str(a["status"]), reason=str(a["reason"]),
@@ -164,6 +187,29 @@ def _pad(rows: list[np.ndarray], n: int) -> np.ndarray:
     out = np.full((len(rows), n), np.nan)
     for i, r in enumerate(rows):
         out[i, : r.size] = r
+    return out
+
+
+def _histories_table(records: list[dict[str, Any]]) -> dict[str, Any]:
+    """Decimated histories of every run, NaN-padded to common sizes (none if no run has them)."""
+    have = [r for r in records if "history_displacement" in r]
+    if not have:
+        return {}
+    n_st = max(r["history_displacement"].shape[0] for r in have)
+    n_pt = max(r["history_displacement"].shape[1] for r in have)
+    out = {}
+    for name in ("history_displacement", "history_moment"):
+        a = np.full((len(records), n_st, n_pt), np.nan)
+        for i, r in enumerate(records):
+            if name in r:
+                v = np.asarray(r[name], float)
+                a[i, : v.shape[0], : v.shape[1]] = v
+        out[name] = (("run", "history_station", "history_point"), a,
+                     {"units": HISTORY_VALUES[name][1]})
+    for name, n, dim in (("history_time", n_pt, "history_point"),
+                         ("history_stations", n_st, "history_station")):
+        rows = [np.asarray(r.get(name, ()), float) for r in records]
+        out[name] = (("run", dim), _pad(rows, n), {"units": HISTORY_VALUES[name][1]})
     return out
 
 
@@ -185,6 +231,7 @@ def _table(records: list[dict[str, Any]], varied: list[str]) -> xr.Dataset:
     }
     for k, (v, unit) in per_run.items():
         coords[k] = ("run", np.asarray(v), {"units": unit} if unit else {})
+    data.update(_histories_table(records))
     for key in varied:
         if key == "analysis.speeds_kmh":
             continue
@@ -230,7 +277,7 @@ def load_dataset(out_dir: str | Path) -> xr.Dataset:
     out = Path(out_dir)
     path = out / DATASET_FILE
     if path.is_file():
-        ds = xr.load_dataset(path, engine=netcdf_engine())
+        ds = _load(path)
         if int(ds.attrs.get("n_stored", -1)) == len(stored_indices(out)):
             return ds
     return consolidate(out)

@@ -1,0 +1,64 @@
+"""Vectorised deck operators against BridgeModel.load_operator, and the banded Newmark."""
+
+import numpy as np
+import pytest
+import scipy.sparse as sp
+from coupling_beams import beam
+
+from bridgedyn.coupling import DeckOperators
+from bridgedyn.coupling.banded_newmark import BandedNewmark
+from bridgedyn.solvers.newmark import Newmark
+
+
+@pytest.mark.parametrize("mode", ["node", "consistent"])
+def test_operators_reproduce_load_operator(mode):
+    """On a two-span curved, banked deck the vectorised operators equal H4's
+    load_operator at every station, off-node, on nodes and at the span ends (1e-12);
+    their transpose is the deck-motion read-out."""
+    b = beam(15.0, n_spans=2, radius=60.0, superelevation=-0.06)
+    ops = DeckOperators(b)
+    s = np.array([0.0, 0.3, 5.55, 7.5, 14.9, 15.0, 15.2, 29.99, 30.0])
+    op = ops.at(s, mode)
+    D = ops.deck_motion(s, mode).toarray()
+    for i, x in enumerate(s):
+        L = b.load_operator(float(x), mode=mode).toarray()
+        mine = np.zeros_like(L)
+        np.add.at(mine, op.rows[i], op.weights[i])
+        assert np.abs(mine - L).max() < 1e-12 * max(1.0, np.abs(L).max())
+        assert np.abs(D[6 * i:6 * i + 6].T - L).max() < 1e-12 * max(1.0, np.abs(L).max())
+
+
+def test_off_deck_stations_give_no_load():
+    """A station before or after the deck carries nothing."""
+    b = beam(10.0)
+    op = DeckOperators(b).at(np.array([-1.0, 5.0, 10.5]), "consistent")
+    F = op.load(np.ones((6, 3))).toarray()
+    assert np.all(F[:, 0] == 0.0) and np.all(F[:, 2] == 0.0) and np.any(F[:, 1] != 0.0)
+    assert op.active.tolist() == [False, True, False]
+
+
+@pytest.mark.parametrize("alpha", [0.0, -0.1])
+def test_banded_newmark_equals_newmark(alpha):
+    """The banded stepper is the same scheme as Newmark (HHT too): equal to 1e-9 relative
+    (round-off of two different factorisations)."""
+    b = beam(12.0, n_spans=2, element=1.5)
+    K, M = b.assembly.K, b.assembly.M
+    C = 0.3 * M + 1e-3 * K
+    n, n_t, dt = K.shape[0], 200, 2e-3
+    rng = np.random.default_rng(0)
+    F = np.zeros((n, n_t))
+    F[rng.integers(0, n, 4)] = rng.normal(size=(4, n_t)) * 50.0
+    ref = Newmark(M, C, K, dt, alpha=alpha).run(F)
+    bn = BandedNewmark(M, C, K, dt, alpha=alpha)
+    p = bn.perm
+    u, v = np.zeros(n), np.zeros(n)
+    f = F[p, 0]
+    a = bn.initial_acceleration(u, v, f)
+    U = np.zeros((n, n_t))
+    for i in range(1, n_t):
+        u, v, a = bn.step(u, v, a, f, F[p, i])
+        f = F[p, i]
+        U[p, i] = u
+    assert np.abs(U - ref.u).max() < 1e-9 * np.abs(ref.u).max()
+    assert bn.bandwidth < 40
+    assert sp.issparse(K)
