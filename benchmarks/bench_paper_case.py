@@ -35,6 +35,7 @@ from pathlib import Path
 import numpy as np
 import scipy.sparse as sp
 
+from bridgedyn.coupling.bridge_run import BridgeSolver
 from bridgedyn.coupling.moving_load import deck_load_history
 from bridgedyn.coupling.path import VehiclePath
 from bridgedyn.inputs.scenario import load_scenario
@@ -92,9 +93,21 @@ def recorded_dofs(bridge, n_stations: int = 4) -> tuple[np.ndarray, np.ndarray]:
 
 
 def bridgedyn_transient(bridge, F, dt, C, record):
+    """bridgedyn's generic Newmark (:class:`bridgedyn.solvers.newmark.Newmark`), factorisation
+    included; u (n_rec, n_t) [m]."""
     asm = bridge.assembly
     nm = Newmark(asm.M, C, asm.K, dt)
     return nm.run(F, record=record).u
+
+
+def bridgedyn_bridge_solver(bridge, F, dt, C, a0, a1, record):
+    """The direct solver the iteration uses (:class:`bridgedyn.coupling.bridge_run.BridgeSolver`,
+    integrator "newmark"), set-up and factorisation included; u (n_rec, n_t) [m]."""
+    asm = bridge.assembly
+    solver = BridgeSolver(asm.K, asm.M, C, (a0, a1), None, dt, integrator="newmark")
+    pick = sp.csr_matrix((np.ones(record.size), (np.arange(record.size), record)),
+                         shape=(record.size, asm.n_free))
+    return solver.run(F, pick, np.arange(record.size)).history
 
 
 # --------------------------------------------------------------------------- OpenSees
@@ -270,8 +283,13 @@ def main(argv: list[str] | None = None) -> int:
     record, where = recorded_dofs(bridge)
     print(f"   model: {bridge.assembly.n_free} free DOFs, {F.shape[1]} steps of {dt:.4g} s, "
           f"{np.count_nonzero(np.diff(F.tocsr().indptr))} loaded DOFs")
-    t_bd, u_bd = timed(bridgedyn_transient, bridge, F, dt, C, record, repeat=args.repeat)
-    print(f"   bridgedyn direct Newmark: {t_bd:.3f} s (factorisation included)")
+    t_nm, u_nm = timed(bridgedyn_transient, bridge, F, dt, C, record, repeat=args.repeat)
+    print(f"   bridgedyn generic Newmark (solvers.newmark): {t_nm:.3f} s (factorisation included)")
+    t_bd, u_bd = timed(bridgedyn_bridge_solver, bridge, F, dt, C, a0, a1, record,
+                       repeat=args.repeat)
+    same = float(np.max(np.abs(u_nm - u_bd)) / np.max(np.abs(u_bd)))
+    print(f"   bridgedyn direct solver of the iteration (BridgeSolver): {t_bd:.3f} s "
+          f"(factorisation included); differs from the generic Newmark by {same:.1e}")
 
     ops, why = import_opensees()
     if ops is None:

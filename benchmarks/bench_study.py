@@ -59,10 +59,8 @@ def _study(base: str, runs: int) -> dict:
 
 _CLUSTER = """
 import sys
-from distributed import LocalCluster
-from bridgedyn.study.execute import SINGLE_THREAD_ENV
-with LocalCluster(n_workers=int(sys.argv[1]), threads_per_worker=1, processes=True,
-                  dashboard_address=":0", env=SINGLE_THREAD_ENV) as cluster:
+from bridgedyn.study.execute import local_cluster
+with local_cluster(int(sys.argv[1])) as cluster:
     print(cluster.scheduler_address, flush=True)
     sys.stdin.read()
 """

@@ -62,3 +62,19 @@ def test_banded_newmark_equals_newmark(alpha):
     assert np.abs(U - ref.u).max() < 1e-9 * np.abs(ref.u).max()
     assert bn.bandwidth < 40
     assert sp.issparse(K)
+
+
+def test_vehicle_filter_equals_rigid_deck_response():
+    """The filter form of the vehicle's Newmark run is rigid_deck_response to round-off
+    (1e-9 of the dynamic contact force), from the same static start on a rough road."""
+    from bridgedyn.coupling.vehicle_run import VehicleFilter
+    from bridgedyn.vehicle import library, rigid_deck_response
+
+    v = library.get("3C")
+    rng = np.random.default_rng(4)
+    road = np.cumsum(rng.normal(size=(6, 3000)) * 1e-5, axis=1) + 2e-3
+    ref = rigid_deck_response(v, road, 2e-3)
+    out = VehicleFilter(v, 2e-3).response(road)
+    dyn = np.abs(ref.contact_forces - ref.static_wheel_loads[:, None]).max()
+    assert np.abs(out.contact_forces - ref.contact_forces).max() < 1e-9 * dyn
+    assert np.abs(out.u - ref.u).max() < 1e-9 * np.abs(ref.u).max()

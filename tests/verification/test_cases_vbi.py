@@ -65,3 +65,8 @@ def test_unknown_case_is_an_input_error():
 
     with pytest.raises(InputError, match="case"):
         cases.run_cases(["fryber"], fast=True)
+
+
+def test_curved_beam_out_of_plane_frequencies_in_report():
+    """Culver (1967) curved fork beam through the bridge builder, within 0.5 %."""
+    _assert_case(cases.case_curved_beam(fast=True))

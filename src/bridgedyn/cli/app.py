@@ -26,6 +26,8 @@ COMMAND_MODULES: tuple[str, ...] = (
     "bridgedyn.cli.study",
     "bridgedyn.cli.run",
     "bridgedyn.cli.bridge",
+    "bridgedyn.cli.compare",
+    "bridgedyn.cli.verify",
 )
 
 

@@ -1,24 +1,21 @@
-"""``bridgedyn modes``: natural frequencies and labelled modes of the vehicle.
-
-The bridge joins this command when the bridge model exists: the JSON object
-then gets a ``"bridge"`` entry beside ``"vehicle"``.
-"""
+"""``bridgedyn modes``: natural frequencies and mode types of the bridge and the vehicle."""
 
 from __future__ import annotations
 
 import json
-from pathlib import Path
 from typing import Annotated, Any
 
 import typer
 
 from bridgedyn.cli.app import app
-from bridgedyn.errors import InputError
-from bridgedyn.inputs.base import read_toml, validate
-from bridgedyn.inputs.vehicle import VehicleInput
+from bridgedyn.cli.bridge import bridge_modes_payload
+from bridgedyn.inputs.scenario import load_scenario
 from bridgedyn.vehicle import library
 from bridgedyn.vehicle.model import RoadVehicle
 from bridgedyn.vehicle.modes import vehicle_modes
+
+#: The built-in example that is the paper's case study.
+PAPER_EXAMPLE = "anhanguera-900"
 
 
 def vehicle_modes_payload(vehicle: RoadVehicle) -> dict[str, Any]:
@@ -38,16 +35,6 @@ def vehicle_modes_payload(vehicle: RoadVehicle) -> dict[str, Any]:
     }
 
 
-def _vehicle_from(scenario: Path | None, name: str | None) -> RoadVehicle:
-    if name is not None or scenario is None:
-        return library.get(name or "3C")
-    data = read_toml(scenario)
-    if "vehicle" not in data:
-        error = InputError("vehicle", "<missing>", f"{scenario} has no [vehicle] table")
-        raise error
-    return validate(VehicleInput, data["vehicle"], "vehicle").build()
-
-
 def _table(payload: dict[str, Any]) -> str:
     lines = [f"vehicle {payload['name']}", f"{'mode':>4}  {'f [Hz]':>8}  motion"]
     for k, (f, label) in enumerate(zip(payload["frequencies_hz"], payload["modes"],
@@ -56,19 +43,56 @@ def _table(payload: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
+def _bridge_table(payload: dict[str, Any], reference: bool) -> str:
+    from bridgedyn.results.tables import table3
+
+    n = len(payload["frequencies_hz"])
+    bridge, _ = table3(payload["frequencies_hz"], payload["mode_types"], [], [],
+                       reference=reference, n=n)
+    lines = [bridge.to_text(), "", "effective modal mass ratios "
+             + " ".join(f"{ax:>6}" for ax in payload["effective_mass_axes"])]
+    for k, row in enumerate(payload["effective_mass_ratios"], start=1):
+        lines.append(f"{'mode ' + str(k):>28} " + " ".join(f"{r:6.3f}" for r in row))
+    return "\n".join(lines)
+
+
 @app.command("modes")
 def modes(
-    scenario: Annotated[Path | None, typer.Argument(
-        help="Scenario file (TOML); its vehicle table is analysed.")] = None,
+    scenario: Annotated[str | None, typer.Argument(
+        help="Scenario file (TOML) or built-in example name; default: the paper's case "
+             f"({PAPER_EXAMPLE}).")] = None,
     vehicle: Annotated[str | None, typer.Option(
         "--vehicle",
-        help="Built-in vehicle (default 3C); overrides the scenario's vehicle.")] = None,
+        help="Built-in vehicle (e.g. 3C); overrides the scenario's vehicle. Given alone, "
+             "only the vehicle is analysed.")] = None,
+    n_modes: Annotated[int, typer.Option(
+        "--n-modes", min=1, max=200, help="Number of bridge modes.")] = 6,
     as_json: Annotated[bool, typer.Option(
-        "--json", help="Print one JSON object instead of a table.")] = False,
+        "--json", help="Print one JSON object instead of tables.")] = False,
 ) -> None:
-    """Print the vehicle's undamped natural frequencies, ascending, and what moves in each mode."""
-    payload = {"vehicle": vehicle_modes_payload(_vehicle_from(scenario, vehicle))}
+    """Print the bridge's and the vehicle's undamped natural frequencies and mode types.
+
+    Without SCENARIO the paper's case (Anhanguera 900 bridge and the 3C truck) is
+    analysed and its Table 3 printed beside ours. ``--vehicle NAME`` alone
+    analyses just that vehicle. JSON keys: ``vehicle.frequencies_hz``,
+    ``vehicle.modes``, ``bridge.frequencies_hz``, ``bridge.mode_types``,
+    ``bridge.effective_mass_ratios``.
+    """
+    payload: dict[str, Any] = {}
+    if scenario is None and vehicle is not None:
+        payload["vehicle"] = vehicle_modes_payload(library.get(vehicle))
+        bridge = None
+    else:
+        case = load_scenario(scenario or PAPER_EXAMPLE)
+        chosen = library.get(vehicle) if vehicle is not None else case.vehicle.build()
+        payload["vehicle"] = vehicle_modes_payload(chosen)
+        bridge = case.bridge.build() if case.bridge is not None else None
+    if bridge is not None:
+        payload["bridge"] = bridge_modes_payload(bridge, n_modes)
     if as_json:
         typer.echo(json.dumps(payload))
-    else:
-        typer.echo(_table(payload["vehicle"]))
+        return
+    if "bridge" in payload:
+        typer.echo(_bridge_table(payload["bridge"], reference=scenario in (None, PAPER_EXAMPLE)))
+        typer.echo("")
+    typer.echo(_table(payload["vehicle"]))

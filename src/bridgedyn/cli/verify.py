@@ -28,7 +28,8 @@ def verify(
     the iteration against the coupled solver, the 3C truck's frequencies.
     Exit status 0 if every case passes, 1 otherwise.
     """
-    from bridgedyn.verification.report import REPORT_FILE, verify as run_verify
+    from bridgedyn.verification.report import REPORT_FILE
+    from bridgedyn.verification.report import verify as run_verify
 
     def progress(key: str) -> None:
         typer.echo(f"running {key} ...", err=True)

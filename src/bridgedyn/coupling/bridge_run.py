@@ -101,6 +101,7 @@ class BridgeSolver:
             self._phi = np.asarray(modes.phi)
             self._omega = np.asarray(modes.omega)
             self._kinv_cols: dict[bytes, np.ndarray] = {}
+            self._out_cache: dict = {}
             self._K = K
         else:
             raise InputError("analysis.integrator", integrator, "'newmark' or 'modal'")
@@ -140,6 +141,7 @@ class BridgeSolver:
         F = sp.csc_matrix(F)
         F.sum_duplicates()
         n_t = F.shape[1]
+        fixed_in = fixed
         fixed = sp.csr_matrix(fixed)
         D = np.unique(np.concatenate([fixed.indices] + [r.rows.ravel() for r in readouts]
                                      + [np.zeros(0, dtype=int)])).astype(int)
@@ -150,6 +152,7 @@ class BridgeSolver:
         n_out = fixed.shape[0]
         rec = _Recorder(fixed_D, np.asarray(history_rows, dtype=int), read_pos, readouts,
                         n_out, n_t)
+        rec.fixed = fixed_in
         if self.integrator == "newmark":
             self._run_newmark(F, D, rec)
         else:
@@ -191,22 +194,56 @@ class BridgeSolver:
                 start = i + 1
 
     def _run_modal(self, F: sp.csc_matrix, D: np.ndarray, rec: _Recorder) -> None:
+        """Outputs straight from the modal coordinates, chunk by chunk.
+
+        Fixed outputs: ``Y = (O Φ) q + (O R_S) f_S``; read-outs: the rows they need,
+        ``Φ[rows] q + R[rows, S] f_S`` with the few loaded DOFs of each step.
+        """
         ms = self._ms
         n_t = F.shape[1]
-        p = ms.modal_load(F)
-        Q = ms.modal_response(p)[0]
-        phi_D = self._phi[D]
+        Q = ms.modal_response(ms.modal_load(F))[0]
         S = np.flatnonzero(np.diff(sp.csr_matrix(F).indptr))
-        R_DS = None
-        if self._static_correction and S.size:
-            R_DS = self._residual(D, S)
-            F_S = sp.csr_matrix(F)[S].tocsc()
+        correct = self._static_correction and S.size > 0
+        # The same output operator object in every iteration: compare it by identity
+        # (kept referenced in the cache, so its id cannot be reused).
+        key = (D.tobytes(), S.tobytes(), correct)
+        if self._out_cache.get("key") != key or self._out_cache.get("fixed") is not rec.fixed:
+            A = np.asarray(rec.fixed_D @ self._phi[D]) if rec.fixed_D.shape[0] else None
+            R_DS = self._residual(D, S) if correct else None
+            B = np.asarray(rec.fixed_D @ R_DS) if (correct and A is not None) else None
+            self._out_cache = {"key": key, "fixed": rec.fixed, "A": A, "B": B, "R_DS": R_DS}
+        A, B, R_DS = (self._out_cache[k] for k in ("A", "B", "R_DS"))
+        phi_D = self._phi[D]
+        # Loaded DOFs of each step as positions in S, padded (value 0).
+        posS = np.full(self.n, 0)
+        posS[S] = np.arange(S.size)
+        counts = np.diff(F.indptr)
+        kL = int(counts.max()) if counts.size else 0
+        Lpos = np.zeros((n_t, kL), dtype=int)
+        Lval = np.zeros((n_t, kL))
+        if kL:
+            col = np.repeat(np.arange(n_t), counts)
+            slot = np.arange(F.indices.size) - np.repeat(F.indptr[:-1], counts)
+            Lpos[col, slot] = posS[F.indices]
+            Lval[col, slot] = F.data
+        F_S = sp.csr_matrix(F)[S].tocsc() if correct else None
         for start in range(0, n_t, CHUNK):
             stop = min(start + CHUNK, n_t)
-            U = phi_D @ Q[:, start:stop]
-            if R_DS is not None:
-                U += np.asarray((F_S[:, start:stop].T @ R_DS.T).T)
-            rec.consume(start, U)
+            sl = slice(start, stop)
+            Y = None
+            if A is not None:
+                Y = A @ Q[:, sl]
+                if B is not None:
+                    Y += np.asarray((F_S[:, sl].T @ B.T).T)
+            reads = []
+            for r, pos in zip(rec.readouts, rec.read_pos, strict=True):
+                rows = pos[sl]                                          # (c, k) into D
+                u = np.einsum("tkm,mt->tk", phi_D[rows], Q[:, sl])
+                if R_DS is not None and kL:
+                    Rb = R_DS[rows[:, :, None], Lpos[sl][:, None, :]]   # (c, k, kL)
+                    u += np.einsum("tkj,tj->tk", Rb, Lval[sl])
+                reads.append(np.einsum("tkq,tk->qt", r.weights[sl], u))
+            rec.consume_outputs(start, Y, reads)
 
 
 class _Recorder:
@@ -221,19 +258,27 @@ class _Recorder:
         self.minimum = np.full(n_out, np.inf)
         self.history = np.empty((history_rows.size, n_t))
         self.reads = [np.empty((r.weights.shape[2], n_t)) for r in readouts]
+        self.fixed = None
 
     def consume(self, start: int, U: np.ndarray) -> None:
+        """Reduce a chunk of displacements u_D (|D|, c) starting at step ``start``."""
         c = U.shape[1]
         sl = slice(start, start + c)
-        if self.fixed_D.shape[0]:
-            Y = self.fixed_D @ U
+        Y = self.fixed_D @ U if self.fixed_D.shape[0] else None
+        cols = np.arange(c)[:, None]
+        reads = [np.einsum("tkq,tk->qt", r.weights[sl], U[pos[sl], cols])
+                 for r, pos in zip(self.readouts, self.read_pos, strict=True)]
+        self.consume_outputs(start, Y, reads)
+
+    def consume_outputs(self, start: int, Y, reads) -> None:
+        """Store a chunk of fixed outputs Y (n_out, c) and read-outs [(q, c)]."""
+        if Y is not None:
+            sl = slice(start, start + Y.shape[1])
             np.maximum(self.maximum, Y.max(axis=1), out=self.maximum)
             np.minimum(self.minimum, Y.min(axis=1), out=self.minimum)
             self.history[:, sl] = Y[self.history_rows]
-        cols = np.arange(c)[:, None]
-        for r, pos, out in zip(self.readouts, self.read_pos, self.reads, strict=True):
-            gathered = U[pos[sl], cols]                         # (c, k)
-            out[:, sl] = np.einsum("tkq,tk->qt", r.weights[sl], gathered)
+        for out, r in zip(self.reads, reads, strict=True):
+            out[:, start:start + r.shape[1]] = r
 
     def result(self) -> Recorded:
         return Recorded(maximum=self.maximum, minimum=self.minimum, history=self.history,

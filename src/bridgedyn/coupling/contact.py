@@ -14,8 +14,8 @@ superelevation decomposition of the contact force is not applied).
 
 Wheels off the deck have a zero column: they ride on the rigid road.
 
-The operator of a step is stored sparsely as ``(rows, block)``: the free DOFs
-each wheel touches, concatenated, and the (n_rows, n_wheels) values, so that
+The operator of a step is stored sparsely as ``(rows, block)``: the distinct
+free DOFs the wheels touch and the (n_rows, n_wheels) values, so that
 ``w = block.T @ u[rows]``. Its time derivative (the convective term v ∂w/∂s of
 the contact-point velocity) is the central difference of the operators of the
 neighbouring steps, second-order accurate like the Newmark rule.
@@ -86,10 +86,9 @@ class DeckContact:
 
     Notes
     -----
-    Step n's operator is returned as ``(rows, block)`` with the rows of all
-    wheels concatenated (a DOF may appear more than once; ``block`` is
-    block-diagonal by wheel), so ``w = block.T @ u[rows]`` and a load is
-    scattered with ``numpy.add.at``.
+    Step n's operator is returned as ``(rows, block)``: the distinct free DOFs
+    the wheels touch and the (n_rows, n_wheels) values, so that
+    ``w = block.T @ u[rows]`` and a load f on the wheels is ``block @ f`` on ``rows``.
     """
 
     def __init__(self, bridge, kinematics: WheelKinematics, mode: str = "consistent") -> None:
@@ -104,8 +103,8 @@ class DeckContact:
         else:
             self._rows, self._w = self._by_station(bridge)
         n_w, _, k = self._rows.shape
-        self._k = k
         self._cols = np.repeat(np.arange(n_w), k)
+        self._memo: dict[int, tuple[np.ndarray, np.ndarray]] = {}
 
     def _vectorised(self, bridge) -> tuple[np.ndarray, np.ndarray]:
         from bridgedyn.coupling.deck_operators import DeckOperators
@@ -147,12 +146,21 @@ class DeckContact:
         return rows, w
 
     def operator(self, n: int) -> tuple[np.ndarray, np.ndarray]:
-        """Contact operator of step n: ``(rows, block)``, ``w = block.T @ u[rows]`` [m/m]."""
+        """Contact operator of step n: ``(rows, block)``, ``w = block.T @ u[rows]`` [m/m].
+
+        ``rows`` are distinct free DOFs (wheels sharing a DOF are summed in ``block``).
+        """
         n = int(np.clip(n, 0, self.kin.t.size - 1))
-        rows = self._rows[:, n].ravel()
-        block = np.zeros((rows.size, self.kin.n_wheels))
-        block[np.arange(rows.size), self._cols] = self._w[:, n].ravel()
-        return rows, block
+        hit = self._memo.get(n)
+        if hit is None:
+            rows = self._rows[:, n].ravel()
+            block = np.zeros((rows.size, self.kin.n_wheels))
+            block[np.arange(rows.size), self._cols] = self._w[:, n].ravel()
+            hit = _distinct(rows, block)
+            self._memo[n] = hit
+            if len(self._memo) > 4:
+                del self._memo[min(self._memo)]
+        return hit
 
     def rate(self, n: int) -> tuple[np.ndarray, np.ndarray]:
         """Time derivative of the operator at step n (central difference) [1/s]."""
@@ -163,7 +171,17 @@ class DeckContact:
         h = (hi - lo) * self.kin.dt
         r1, b1 = self.operator(hi)
         r0, b0 = self.operator(lo)
-        return np.concatenate([r1, r0]), np.vstack([b1, -b0]) / h
+        return _distinct(np.concatenate([r1, r0]), np.vstack([b1, -b0]) / h)
+
+
+def _distinct(rows: np.ndarray, block: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Merge repeated rows of a sparse column block (their values add)."""
+    u, inv = np.unique(rows, return_inverse=True)
+    if u.size == rows.size:
+        return u, block[np.argsort(rows, kind="stable")]
+    out = np.zeros((u.size, block.shape[1]))
+    np.add.at(out, inv, block)
+    return u, out
 
 
 @dataclass(frozen=True)
@@ -257,7 +275,7 @@ def build_traffic(entries: tuple[VehicleEntry, ...], *, dt: float, deck_length: 
                                  f"puts wheel {worst + 1} at {lat[worst]:.3g} m from the deck "
                                  f"axis, outside the deck (half width {0.5 * deck_width:g} m)")
         paths.append(p)
-        n_t = max(n_t, int(round(e.delay / dt)) + p.n_t)
+        n_t = max(n_t, round(e.delay / dt) + p.n_t)
         slices.append(slice(row, row + veh.n_wheels))
         row += veh.n_wheels
     t = np.arange(n_t) * dt

@@ -80,36 +80,65 @@ class DirectBridge:
         self.n = self.M.shape[0]
         self._cap = max(64, int(cache_mb * 2**20 / (8 * self.n)))
         self._lu = None
-        self._cols: OrderedDict[int, np.ndarray] = OrderedDict()
+        self._Z = np.empty((self.n, 0))
+        self._slot: OrderedDict[int, int] = OrderedDict()   # DOF -> column of _Z, LRU order
         self.n_solves = 0
 
     def factorise(self, c0: float, c3: float) -> None:
         """Factorise the effective matrix for the Newmark coefficients c0, c3 (once)."""
         self._lu = spla.splu(sp.csc_matrix(c0 * self.M + c3 * self.C + self.K))
-        self._cols.clear()
+        self._slot.clear()
 
     def solve(self, b: np.ndarray) -> np.ndarray:
         """``A^{-1} b``."""
         self.n_solves += 1
         return self._lu.solve(b)
 
-    def solve_block(self, rows: np.ndarray, block: np.ndarray) -> np.ndarray:
-        """``A^{-1} G`` for ``G`` given as ``(rows, block)``, from cached columns, (n, n_w)."""
-        missing = [r for r in dict.fromkeys(rows.tolist()) if r not in self._cols]
+    def _columns(self, rows: np.ndarray) -> np.ndarray:
+        """Slots in ``_Z`` holding ``A^{-1} e_r`` for each row (solved once, cached)."""
+        slot = self._slot
+        missing = [r for r in rows.tolist() if r not in slot]
         if missing:
+            need = len(slot) + len(missing)
+            if need > self._Z.shape[1]:
+                if need > self._cap:
+                    # forget the least recently used columns (the wheels have moved on)
+                    keep = set(rows.tolist())
+                    while len(slot) + len(missing) > max(self._cap, len(keep)):
+                        r, _ = next(iter(slot.items()))
+                        if r in keep:
+                            slot.move_to_end(r)
+                            continue
+                        slot.popitem(last=False)
+                    self._compact()
+                grow = min(max(need, 2 * self._Z.shape[1], 64), max(self._cap, need))
+                Z = np.empty((self.n, grow))
+                Z[:, :self._Z.shape[1]] = self._Z
+                self._Z = Z
             E = np.zeros((self.n, len(missing)))
             E[missing, np.arange(len(missing))] = 1.0
             self.n_solves += 1
-            Z = self._lu.solve(E)
+            base = len(slot)
+            self._Z[:, base:base + len(missing)] = self._lu.solve(E)
             for j, r in enumerate(missing):
-                self._cols[r] = Z[:, j]
+                slot[r] = base + j
         for r in rows.tolist():
-            self._cols.move_to_end(r)
-        while len(self._cols) > max(self._cap, len(set(rows.tolist()))):
-            self._cols.popitem(last=False)
-        Z = np.column_stack([self._cols[r] for r in rows.tolist()]) if rows.size else \
-            np.zeros((self.n, 0))
-        return Z @ block
+            slot.move_to_end(r)
+        return np.fromiter((slot[r] for r in rows.tolist()), dtype=int, count=rows.size)
+
+    def _compact(self) -> None:
+        """Pack the kept columns at the front of ``_Z``."""
+        old = np.array(list(self._slot.values()), dtype=int)
+        self._Z[:, :old.size] = self._Z[:, old]
+        for j, r in enumerate(list(self._slot)):
+            self._slot[r] = j
+
+    def solve_block(self, rows: np.ndarray, block: np.ndarray) -> np.ndarray:
+        """``A^{-1} G`` for ``G`` given as ``(rows, block)`` (distinct rows), shape (n, n_w)."""
+        if rows.size == 0:
+            return np.zeros((self.n, block.shape[1]))
+        slots = self._columns(rows)          # may reallocate _Z
+        return self._Z[:, slots] @ block
 
     def reduce(self, rows: np.ndarray, block: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The contact operator in this representation's coordinates (free DOFs: unchanged)."""
@@ -329,8 +358,8 @@ def integrate_coupled(
     Kv0 = vb.K - D.T @ (kt[:, None] * D)
     Cv0 = vb.C - D.T @ (ct[:, None] * D)
     V0 = c0 * vb.M + c3 * Cv0 + Kv0
-    V0_lu = sla.lu_factor(V0)
-    Yv = -sla.lu_solve(V0_lu, D.T)           # V0^{-1} (-D^T), constant
+    V0_inv = np.linalg.inv(V0)               # small and constant
+    Yv = -V0_inv @ D.T                       # V0^{-1} (-D^T)
     H = kt + c3 * ct
     O = None if output_operator is None else bridge.outputs(output_operator)
     n_out = 0 if O is None else O.shape[0]
@@ -354,7 +383,7 @@ def integrate_coupled(
 
     def bridge_load(i, rows, block, f):
         out = np.zeros(nb)
-        np.subtract.at(out, rows, block @ f)
+        out[rows] -= block @ f
         if external is not None:
             out += _reduce_load(bridge, external(i))
         return out
@@ -398,12 +427,12 @@ def integrate_coupled(
         BTv = block.T @ vbb[rows] - D @ vbv
         g_known = kt * r + ct * (rdot - BTv)
         rhs_b = bridge.M @ ab + bridge.C @ vbb
-        np.subtract.at(rhs_b, rows, block @ (P + g_known))
+        rhs_b[rows] -= block @ (P + g_known)
         if external is not None:
             rhs_b += _reduce_load(bridge, external(i))
         rhs_v = vb.M @ av + Cv0 @ vbv + D.T @ g_known
         zb = bridge.solve(rhs_b)
-        zv = sla.lu_solve(V0_lu, rhs_v)
+        zv = V0_inv @ rhs_v
         Yb = bridge.solve_block(rows, block)
         # R^T y = H (G^T y_b - D y_v) + c_t (Ġ^T y_b)
         RtZ = H * (block.T @ zb[rows] - D @ zv)
@@ -458,7 +487,7 @@ def _road(profile, traffic: Traffic, approach: str) -> tuple[np.ndarray, np.ndar
     """Road elevation r and its rate ṙ = ± v dr/ds under every wheel (n_wheels, n_t)."""
     r = np.zeros(traffic.station.shape)
     rd = np.zeros(traffic.station.shape)
-    for e, p, sl in zip(traffic.entries, traffic.paths, traffic.wheel_slices, strict=True):
+    for p, sl in zip(traffic.paths, traffic.wheel_slices, strict=True):
         for w, row in enumerate(range(sl.start, sl.stop)):
             track = 0 if (p.wheel_y[w] >= 0.0 or profile.n_tracks == 1) else 1
             s = traffic.station[row]

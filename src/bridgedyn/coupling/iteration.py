@@ -1,7 +1,8 @@
 """The paper's iterative vehicle-bridge method (section 3, steps 1-9, Fig. 9).
 
 1. Rigid deck: the vehicle runs over the road profile under its wheels
-   (:func:`bridgedyn.vehicle.rigid_deck_response`), giving the contact forces.
+   (:func:`bridgedyn.vehicle.rigid_deck_response`, evaluated as a linear filter by
+   :class:`~bridgedyn.coupling.vehicle_run.VehicleFilter`), giving the contact forces.
 2-3. They are condensed at the CM, decomposed by the superelevation and
    transported to the section centroid (eqs. 4-8,
    :mod:`bridgedyn.coupling.moving_load`) and applied to the bridge as a
@@ -57,7 +58,8 @@ from bridgedyn.coupling.setup import bridge_cache
 from bridgedyn.coupling.time_step import check_time_step, choose_time_step
 from bridgedyn.errors import InputError, require_positive
 from bridgedyn.units import ms_to_kmh
-from bridgedyn.vehicle import condense_to_centre, rigid_deck_response, vehicle_modes
+from bridgedyn.coupling.vehicle_run import VehicleFilter
+from bridgedyn.vehicle import condense_to_centre, vehicle_modes
 
 
 @dataclass(frozen=True)
@@ -259,6 +261,7 @@ def run_iterative(bridge, vehicle, profile, *, speed: float, lane_offset: float 
     else:
         readouts = tuple(op.combine(np.array([0.0, 0.0, 1.0, e, 0.0, 0.0]))
                          for op, e in zip(wheel_ops, path.wheel_lateral, strict=True))
+    vehicle_run = VehicleFilter(vehicle, dt)          # step 1 and 6: one set-up per speed
     road, notes = _road_under_wheels(profile, path, approach)
     run_warnings += notes
     sw_out = None
@@ -282,7 +285,7 @@ def run_iterative(bridge, vehicle, profile, *, speed: float, lane_offset: float 
     forces_prev = None
     converged = method == "moving-force"
     for j in range(1, n_max + 1):
-        resp = rigid_deck_response(vehicle, road_j, dt, wheel_positions=path.wheel_stations)
+        resp = vehicle_run.response(road_j, wheel_positions=path.wheel_stations)
         forces = resp.contact_forces
         if forces_prev is not None and opt.relaxation < 1.0:
             forces = opt.relaxation * forces + (1.0 - opt.relaxation) * forces_prev

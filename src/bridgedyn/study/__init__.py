@@ -11,6 +11,7 @@ into statistics, DAF-speed curves with bands and sensitivities.
 from bridgedyn.study.execute import (
     StudyOutcome,
     StudyProgress,
+    local_cluster,
     run_alone,
     run_one,
     run_study,
@@ -32,6 +33,7 @@ __all__ = [
     "daf_against_speed",
     "load_dataset",
     "load_study",
+    "local_cluster",
     "plan_study",
     "read_run",
     "run_alone",

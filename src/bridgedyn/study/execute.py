@@ -190,17 +190,32 @@ def run_alone(plan: StudyPlan, index: int, run_function: RunFunction | None = No
 
 
 @contextmanager
+def local_cluster(n_workers: int | None = None) -> Iterator[Any]:
+    """A local Dask cluster of single-threaded worker processes (one per core by default).
+
+    BLAS is limited to one thread per worker (:data:`SINGLE_THREAD_ENV`, set
+    before each worker process starts), so that n workers use n cores.
+    """
+    import dask
+    from distributed import LocalCluster
+
+    n = n_workers or os.cpu_count() or 1
+    environ = {**dask.config.get("distributed.nanny.pre-spawn-environ", {}), **SINGLE_THREAD_ENV}
+    with dask.config.set({"distributed.nanny.pre-spawn-environ": environ}), \
+            LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                         dashboard_address=":0") as cluster:
+        yield cluster
+
+
+@contextmanager
 def _dask_client(scheduler: str | None, n_workers: int | None) -> Iterator[Any]:
-    from distributed import Client, LocalCluster
+    from distributed import Client
 
     if scheduler is not None:
         with Client(scheduler) as client:
             yield client
         return
-    n = n_workers or os.cpu_count() or 1
-    with LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                      dashboard_address=":0", env=SINGLE_THREAD_ENV) as cluster, \
-            Client(cluster) as client:
+    with local_cluster(n_workers) as cluster, Client(cluster) as client:
         yield client
 
 

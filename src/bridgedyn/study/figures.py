@@ -32,10 +32,16 @@ def _pyplot():
     return plt
 
 
-def _grid(plt, n: int, height: float = 3.2):
-    fig, axes = plt.subplots(1, n, figsize=(3.6 * n + 0.8, height), squeeze=False,
-                             sharey=True, layout="constrained")
-    return fig, axes[0]
+def _grid(plt, n: int, height: float = 3.0):
+    """One panel per span, at most three in a row; the unused panels of the last row hidden."""
+    cols = min(n, 3)
+    rows = -(-n // cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(3.8 * cols + 0.6, height * rows + 0.4),
+                             squeeze=False, sharey=True, layout="constrained")
+    flat = axes.ravel()
+    for ax in flat[n:]:
+        ax.set_visible(False)
+    return fig, flat[:n]
 
 
 def plot_daf_speed(ds: xr.Dataset, path: str | Path, response: str = "daf_moment") -> Path:
@@ -53,7 +59,8 @@ def plot_daf_speed(ds: xr.Dataset, path: str | Path, response: str = "daf_moment
         ax.set_title(f"span {int(t['span'])}")
         ax.set_xlabel("speed [km/h]")
         ax.grid(alpha=0.3)
-    axes[0].set_ylabel(_LABELS.get(response, response))
+    for ax in axes[:: min(len(axes), 3)]:
+        ax.set_ylabel(_LABELS.get(response, response))
     axes[0].legend(fontsize="small")
     n = int(np.nanmax(table["n"].values)) if table["n"].size else 0
     fig.suptitle(f"{ds.attrs.get('name', 'study')}: up to {n} runs per speed")
@@ -74,7 +81,8 @@ def plot_histograms(ds: xr.Dataset, path: str | Path, response: str = "daf_momen
             ax.axvline(np.quantile(x, 0.95), color="k", ls="--", label="95 % fractile")
         ax.set_title(f"span {j + 1}")
         ax.set_xlabel(_LABELS.get(response, response))
-    axes[0].set_ylabel("runs")
+    for ax in axes[:: min(len(axes), 3)]:
+        ax.set_ylabel("runs")
     axes[0].legend(fontsize="small")
     return _save(fig, path, plt)
 

@@ -207,10 +207,12 @@ def _check_run(load: ScenarioLoader, plan_base: dict, spec: RunSpec,
         section = "random" if key in study.random else "grid"
         if key is not None and UNKNOWN_KEY in str(exc.allowed):
             raise InputError(f"{section}.{key}", dict(spec.values)[key], _NO_MATCH) from None
-        if key is None or section == "grid":
-            raise InputError(f"{section}.{key or exc.field}", exc.value,
-                             f"{exc.allowed} (in run {spec.index})") from None
-        return f"bad sample: {exc}"
+        if section == "random" or (key is None and study.random):
+            # A draw (or a combination with one) the scenario rejects: that run fails.
+            return f"bad sample: {exc}"
+        where = f"grid.{key}" if key is not None else exc.field
+        raise InputError(where, exc.value, f"{exc.allowed} (in run {spec.index} with "
+                         f"{dict(spec.values)})") from None
     return None
 
 

@@ -21,6 +21,8 @@ Cases
 - ``iterative``: the paper's iteration converging to the coupled answer
   when condensation is exact (1-DOF sprung mass).
 - ``vehicle-modes``: the 3C truck's frequencies against the paper's Table 3.
+- ``curved-beam``: a curved fork-supported span's out-of-plane frequencies
+  (Culver 1967) through the bridge builder.
 
 Units: kN, m, s, t.
 """
@@ -147,7 +149,7 @@ def straight_kinematics(vehicles_x: list[np.ndarray], speed: float, dt: float, t
                         slope: Callable[[np.ndarray], np.ndarray] | None = None,
                         lateral: float = 0.0) -> WheelKinematics:
     """Wheels of planar vehicles moving forward at ``speed`` from CM station ``x_start``."""
-    t = np.arange(int(round(t_end / dt)) + 1) * dt
+    t = np.arange(round(t_end / dt) + 1) * dt
     wx = np.concatenate(vehicles_x)
     st = x_start + speed * t[None, :] + wx[:, None]
     r = np.zeros_like(st) if road is None else road(st)
@@ -320,8 +322,8 @@ def case_half_car(fast: bool = True) -> CaseResult:
 
 def case_fryba(fast: bool = True) -> CaseResult:
     """Frýba's constant moving force: DAF at several speed parameters α (undamped)."""
-    from bridgedyn.verification.fryba import fryba_daf
     from bridgedyn.vehicle.reduced import SprungMass
+    from bridgedyn.verification.fryba import fryba_daf
 
     t0 = time.perf_counter()
     res = _resolution(fast)
@@ -464,7 +466,8 @@ def case_iterative(fast: bool = True) -> CaseResult:
     series = (Series("displacement |error|", k, np.abs(err) + 1e-16, "o-"),
               Series("contact force error", k, f_err + 1e-16, "s--"))
     return CaseResult(
-        key="iterative", title="Iterative method vs coupled, exact condensation (1-DOF sprung mass)",
+        key="iterative",
+        title="Iterative method vs coupled, exact condensation (1-DOF sprung mass)",
         reference="bridgedyn's coupled solver (this report's other cases verify it)",
         tolerance_reason="the iteration stops at an eq. 10 deviation of 1e-4 %; the residual "
                          "force error is the start-up transient of the differently computed "
@@ -495,6 +498,51 @@ def case_vehicle_modes(fast: bool = True) -> CaseResult:
         seconds=time.perf_counter() - t0)
 
 
+def case_curved_beam(fast: bool = True) -> CaseResult:
+    """Out-of-plane frequencies of a horizontally curved fork-supported span (bridge builder).
+
+    Culver (1967), J. Struct. Div. ASCE 93(ST2), without warping and torsional
+    rotary inertia: ω_n² = EI λ² (λ² − 1)² / (m R⁴ (λ² + EI/GJ)), λ = nπ/Φ.
+    The same closed form verifies the frame element in tests/bridge; here the
+    span goes through the bridge builder (alignment, fork bearings, mode
+    classification).
+    """
+    from bridgedyn.inputs.base import validate
+    from bridgedyn.inputs.bridge import BridgeInput
+
+    t0 = time.perf_counter()
+    R, phi_arc = 20.0, np.pi / 2.0
+    E, Gm, A, IV, IL, J, m = 3.0e7, 1.2e7, 1.0, 0.1, 0.3, 0.2, 2.5
+    length = R * phi_arc
+    n_el = 32 if fast else 64
+    data = {"element_length": length / n_el,
+            "material": {"E": E, "poisson": E / (2.0 * Gm) - 1.0, "density": m / A},
+            "damping": {"ratio": 0.0, "modes": [1, 2]},
+            "sections": {"arc": {"area": A, "inertia_vertical": IV, "inertia_lateral": IL,
+                                 "torsion_constant": J, "rotational_mass_per_length": 1e-5}},
+            "spans": [{"length": length, "radius": R, "section": "arc"}],
+            "supports": [{"name": "E1", "kind": "abutment"}, {"name": "E2", "kind": "abutment"}],
+            "bearings": [{"support": "E1", "type": "fixed", "rotation_x": "fixed"},
+                         {"support": "E2", "type": "guided", "rotation_x": "fixed"}]}
+    modes = validate(BridgeInput, data, "bridge").build().modes(12)
+    EI, GJ = E * IV, Gm * J
+    lam = np.arange(1, 4) * np.pi / phi_arc
+    exact = np.sqrt(EI * lam**2 * (lam**2 - 1.0) ** 2 / (m * R**4 * (lam**2 + EI / GJ)))
+    ours = np.array([w for w, t in zip(modes.omega, modes.types, strict=True)
+                     if t.startswith("vertical") or t.startswith("torsion")])[:3]
+    checks = tuple(Check(f"out-of-plane mode {k + 1}", float(exact[k]) / (2 * np.pi),
+                         float(ours[k]) / (2 * np.pi), 0.005, "Hz") for k in range(3))
+    series = (Series("Culver (1967)", np.arange(1, 4), exact / (2 * np.pi), "o"),
+              Series("bridgedyn (builder, 3D frame)", np.arange(1, 4), ours / (2 * np.pi), "x"))
+    return CaseResult(
+        key="curved-beam", title="Curved fork-supported span: out-of-plane frequencies",
+        reference="Culver (1967), J. Struct. Div. ASCE 93(ST2) (closed form, no warping); "
+                  "derivation in docs/verification-frame.md",
+        tolerance_reason=f"0.5 %: straight chords converge as h²; {n_el} chords",
+        checks=checks, series=series, xlabel="mode", ylabel="frequency [Hz]",
+        seconds=time.perf_counter() - t0)
+
+
 #: Every case, in report order: key -> function(fast) -> CaseResult.
 CASES: dict[str, Callable[[bool], CaseResult]] = {
     "fryba": case_fryba,
@@ -505,6 +553,7 @@ CASES: dict[str, Callable[[bool], CaseResult]] = {
     "energy": case_energy,
     "iterative": case_iterative,
     "vehicle-modes": case_vehicle_modes,
+    "curved-beam": case_curved_beam,
 }
 
 

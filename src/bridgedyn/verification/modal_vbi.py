@@ -32,6 +32,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from itertools import pairwise
 
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -172,14 +173,14 @@ def sprung_vehicle_on_beam(
     t_out = np.linspace(0.0, t_end, n_out)
     y = np.zeros(2 * n_modes + 2 * n_v)
     sols = []
-    for a, b in zip(events[:-1], events[1:], strict=True):
+    for a, b in pairwise(events):
         sol = solve_ivp(rhs, (a, b), y, method="DOP853", rtol=rtol, atol=1e-14,
                         dense_output=True)
         sols.append(sol)
         y = sol.y[:, -1]
 
     def state(t):
-        for (a, b), s in zip(zip(events[:-1], events[1:], strict=True), sols, strict=True):
+        for (a, b), s in zip(pairwise(events), sols, strict=True):
             if a <= t <= b:
                 return s.sol(t)
         return sols[-1].sol(t)

@@ -1,0 +1,80 @@
+"""Benchmark: the fully coupled solver against the paper's iteration, same case, same speed.
+
+Run with ``python benchmarks/bench_coupled.py [--speed 80] [--repeat 1] [--blas-threads 1]``.
+
+The paper's case (example ``anhanguera-900``), one speed, direct Newmark on the
+full model: the iterative run (to convergence) and the coupled run (each wheel
+at its own position, the bridge's effective matrix factorised once, a
+Sherman-Morrison-Woodbury update of size n_wheels per step). Target (issue 5):
+coupled time <= 3 x iterative time. Prints both times, the ratio, the number
+of iterations and the span maxima of both methods with their difference.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import time
+import warnings
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--speed", type=float, default=80.0, help="speed [km/h]")
+    parser.add_argument("--repeat", type=int, default=1, help="timed repeats (median)")
+    parser.add_argument("--blas-threads", type=int, default=None,
+                        help="BLAS/OpenMP threads (default: the library's own choice)")
+    args = parser.parse_args()
+    if args.blas_threads is not None:
+        os.environ["OPENBLAS_NUM_THREADS"] = os.environ["OMP_NUM_THREADS"] = \
+            str(args.blas_threads)
+    import numpy as np
+
+    from bridgedyn.coupling.coupled import method_runner
+    from bridgedyn.inputs.scenario import load_scenario
+    from bridgedyn.run import road_extent
+    from bridgedyn.units import kmh_to_ms
+
+    sc = load_scenario("anhanguera-900")
+    a = sc.analysis
+    bridge = sc.bridge.build()
+    vehicle = sc.vehicle.build()
+    lo, hi = road_extent(sc, bridge.deck_length, vehicle.length)
+    profile = sc.road.build_profile(length=hi - lo, x_start=lo, rng=sc.rng("road"))
+    options = a.to_options()
+    kw = {"speed": kmh_to_ms(args.speed), **a.path_options(), "options": options}
+    print(f"anhanguera-900, {args.speed:g} km/h, {bridge.assembly.n_free} free DOFs, "
+          f"integrator {options.integrator}, load mode {options.load_mode}")
+    # warm-up: the per-bridge cache (modes, operators, crawl) is shared by both methods
+    times: dict[str, list[float]] = {"iterative": [], "coupled": []}
+    runs = {}
+    for _ in range(args.repeat):
+        for m in ("iterative", "coupled"):
+            t0 = time.perf_counter()
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                runs[m] = method_runner(m)(bridge, vehicle, profile, **kw)
+            times[m].append(time.perf_counter() - t0)
+    ti, tc = statistics.median(times["iterative"]), statistics.median(times["coupled"])
+    it, co = runs["iterative"], runs["coupled"]
+    print(f"iterative: {ti:.2f} s ({len(it.iterations)} iterations, "
+          f"{'converged' if it.converged else 'NOT converged'}, {it.t.size} steps, "
+          f"dt = {it.dt:.4g} s)")
+    print(f"coupled:   {tc:.2f} s ({co.t.size} steps)")
+    print(f"ratio coupled / iterative = {tc / ti:.2f} (target <= 3): "
+          f"{'met' if tc <= 3.0 * ti else 'NOT met'}")
+    d_it, d_co = it.final.span_max_displacement, co.final.span_max_displacement
+    m_it, m_co = it.final.span_max_positive_moment, co.final.span_max_positive_moment
+    print("span  max displ. it / coupled [mm]   diff    max M+ it / coupled [kN·m]   diff")
+    for k in range(d_co.size):
+        print(f"{k + 1:4d}  {1e3 * d_it[k]:8.3f} / {1e3 * d_co[k]:8.3f}  "
+              f"{(d_it[k] - d_co[k]) / d_co[k]:+7.2%}   {m_it[k]:9.1f} / {m_co[k]:9.1f}  "
+              f"{(m_it[k] - m_co[k]) / m_co[k]:+7.2%}")
+    print(f"largest contact force: iterative {it.final.contact_forces.max():.2f} kN, "
+          f"coupled {co.final.contact_forces.max():.2f} kN; "
+          f"max |diff| {np.abs(it.final.contact_forces - co.final.contact_forces).max():.2f} kN")
+
+
+if __name__ == "__main__":
+    main()
