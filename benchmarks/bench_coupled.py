@@ -46,7 +46,15 @@ def main() -> None:
     kw = {"speed": kmh_to_ms(args.speed), **a.path_options(), "options": options}
     print(f"anhanguera-900, {args.speed:g} km/h, {bridge.assembly.n_free} free DOFs, "
           f"integrator {options.integrator}, load mode {options.load_mode}")
-    # warm-up: the per-bridge cache (modes, operators, crawl) is shared by both methods
+    # Warm-up: the per-bridge cache (modes, operators, outputs) is shared by both methods, so
+    # build it before timing; each method's own work (solves, crawl) is timed.
+    from bridgedyn.coupling.setup import bridge_cache
+
+    cache = bridge_cache(bridge)
+    cache.modes(options.n_modes)
+    cache.modes(max(bridge.damping_modes))
+    hist = options.history_stations or tuple(0.5 * (s0 + s1) for s0, s1 in bridge.spans)
+    cache.outputs(tuple(hist))
     times: dict[str, list[float]] = {"iterative": [], "coupled": []}
     runs = {}
     for _ in range(args.repeat):

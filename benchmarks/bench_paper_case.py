@@ -263,6 +263,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--speed", type=float, default=80.0, help="speed of the transient [km/h]")
     parser.add_argument("--repeat", type=int, default=1, help="timing repetitions (best kept)")
     parser.add_argument("--skip-paper", action="store_true", help="only the OpenSees comparison")
+    parser.add_argument("--systems", default="SparseSYM,ProfileSPD",
+                        help="OpenSees linear solvers to try, comma-separated (also UmfPack, "
+                             "BandSPD, BandGeneral; each takes minutes on the paper model)")
     args = parser.parse_args(argv)
     print(f"bridgedyn benchmark, {os.cpu_count()} CPU(s), Python {sys.version.split()[0]}")
 
@@ -281,6 +284,9 @@ def main(argv: list[str] | None = None) -> int:
     print(f"\n2. One bridge transient at {args.speed:g} km/h (last iteration's load history)")
     bridge, F, dt, C, a0, a1 = transient_problem(args.speed)
     record, where = recorded_dofs(bridge)
+    if np.any(F[:, [0]].toarray()):
+        print("   note: the load is not zero at t = 0; OpenSees starts from zero acceleration,"
+              " bridgedyn from the consistent one, so the answers differ at the start")
     print(f"   model: {bridge.assembly.n_free} free DOFs, {F.shape[1]} steps of {dt:.4g} s, "
           f"{np.count_nonzero(np.diff(F.tocsr().indptr))} loaded DOFs")
     t_nm, u_nm = timed(bridgedyn_transient, bridge, F, dt, C, record, repeat=args.repeat)
@@ -297,7 +303,7 @@ def main(argv: list[str] | None = None) -> int:
               f"'bridgedyn[opensees]' to compare. Only bridgedyn's figures are shown.")
         return 0
     best = None
-    for system in ("UmfPack", "ProfileSPD", "BandSPD", "SparseSYM"):
+    for system in args.systems.split(","):
         try:
             t_os, setup, u_os = opensees_transient(ops, bridge, F, dt, a0, a1, where, system)
         except NotImplementedError as exc:

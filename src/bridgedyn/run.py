@@ -15,6 +15,8 @@ import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass
 
+import numpy as np
+
 from bridgedyn import __version__
 from bridgedyn.errors import InputError
 from bridgedyn.inputs.scenario import Scenario
@@ -192,6 +194,15 @@ def _check_geometry(scenario: Scenario, bridge, vehicle) -> None:
     if bridge.deck_length <= vehicle.length:
         raise InputError("bridge", f"deck length {bridge.deck_length:g} m",
                          f"must be longer than the vehicle ({vehicle.length:g} m)")
+    width = getattr(bridge, "deck_width", None)
+    if width is not None:
+        # Wheel offsets from the deck axis: l ± y_i (the sign flips in reverse, |.| does not).
+        reach = float(np.max(np.abs(a.lane_offset + np.asarray(vehicle.wheel_y))))
+        reach = max(reach, float(np.max(np.abs(a.lane_offset - np.asarray(vehicle.wheel_y)))))
+        if reach > 0.5 * width:
+            raise InputError("analysis.lane_offset", a.lane_offset,
+                             f"puts a wheel {reach:.3g} m from the deck axis, outside the deck "
+                             f"(half width {0.5 * width:g} m)")
     if a.history_stations is not None:
         for i, s in enumerate(a.history_stations):
             if not 0.0 <= s <= bridge.deck_length:

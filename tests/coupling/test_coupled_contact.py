@@ -39,7 +39,7 @@ def test_vectorised_operators_equal_the_bridge_load_operator(curved_bridge, mode
         rs, bs = slow.operator(n)
         np.testing.assert_allclose(bf.T @ u[rf], bs.T @ u[rs], rtol=1e-12, atol=1e-12)
         # the rate is the central difference of the neighbouring operators
-        rr, br = fast.rate(n)
+        rr, _ = fast.rate(n)
         assert rr.size > 0
 
 

@@ -126,3 +126,17 @@ def test_delayed_vehicle_in_the_same_lane_is_allowed(beam):
     assert r.t[-1] >= 1.5 + L / 20.0 - 0.01
     first_on = [np.argmax(r.wheel_stations[w] >= 0.0) for w in range(2)]
     assert (first_on[1] - first_on[0]) * r.dt == pytest.approx(1.5, abs=r.dt)
+
+
+def test_start_from_self_weight_adds_the_static_deflection(beam):
+    """start_from = "self-weight" shifts every history by the static self-weight response
+    (linear model): the midspan difference equals 5 q L⁴ / (384 EI) within 0.5 % (the FE
+    consistent gravity load is exact at the nodes; the bearings' compliance is negligible)."""
+    from bridgedyn.units import G
+
+    veh = SprungMass(mass=5.75, stiffness=1595.0, damping=10.0)
+    rest = run_coupled(beam, veh, flat(), speed=20.0, options=OPT)
+    sw = run_coupled(beam, veh, flat(), speed=20.0, options=replace(OPT, start_from="self-weight"))
+    shift = (sw.final.histories.vertical_displacement - rest.final.histories.vertical_displacement)
+    np.testing.assert_allclose(shift, np.broadcast_to(shift[:, :1], shift.shape), atol=1e-12)
+    assert -shift[0, 0] == pytest.approx(5 * MASS * G * L**4 / (384 * EI), rel=5e-3)

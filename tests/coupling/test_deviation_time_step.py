@@ -53,3 +53,15 @@ def test_time_step_from_the_governing_frequency():
     assert len(warn) == 2 and "road excitation" in warn[1]
     with pytest.raises(InputError, match="speed"):
         choose_time_step(10.4, 6.0, 0.0, 0.5)
+
+
+def test_wavelength_min_of_a_synthesised_profile():
+    """The paper's profile (Honda PSD, 0.5-50 m, section 2.3) is recognised as having
+    λ_min ≈ 0.5 m (within 5 %) from its samples alone; a flat road falls back to 20 dx."""
+    from bridgedyn.coupling import profile_wavelength_min
+    from bridgedyn.road import HondaPSD, RoadProfile, synthesize
+
+    prof = synthesize(HondaPSD(alpha=1.5e-6, beta=1.85), length=600.0, rng=3)
+    assert profile_wavelength_min(prof) == pytest.approx(0.5, rel=0.05)
+    flat = RoadProfile(x=np.arange(0.0, 10.0, 0.1), elevation=np.zeros((1, 100)))
+    assert profile_wavelength_min(flat) == pytest.approx(2.0)

@@ -129,3 +129,22 @@ def test_bad_options():
         IterationOptions(dt=0.0)
     with pytest.raises(InputError, match="speed"):
         run_iterative(beam(10.0), TRUCK, ROAD, speed=0.0)
+
+
+def test_reverse_travel_mirrors_forward_travel():
+    """On a symmetric straight span and a flat road, crossing in reverse on the mirrored
+    lane (l -> -l) is the mirror image of the forward crossing: the same span envelopes
+    and crawl (1e-6; the bearings differ only longitudinally)."""
+    from coupling_beams import flat_road
+
+    b = beam(20.0, element=2.0, inertia=0.5)
+    opt = dataclasses.replace(BASE, max_iterations=2, tolerance_percent=1e-12,
+                              load_mode="consistent")
+    fw = run_iterative(b, TRUCK, flat_road(), speed=15.0, lane_offset=1.0, options=opt)
+    rv = run_iterative(b, TRUCK, flat_road(), speed=15.0, lane_offset=-1.0,
+                       direction="reverse", options=opt)
+    for name in ("span_max_displacement", "span_max_positive_moment", "span_max_torsion"):
+        assert getattr(rv.final, name)[0] == pytest.approx(getattr(fw.final, name)[0],
+                                                           rel=1e-6)
+    assert rv.crawl_span_max_positive_moment[0] == pytest.approx(
+        fw.crawl_span_max_positive_moment[0], rel=1e-6)

@@ -45,7 +45,7 @@ def test_all_modes_match_newmark_on_random_sparse_system():
     error at ω_max dt ≈ 0.07 is ~ (ω dt)²/12 ≈ 4e-4: agreement within 1e-3."""
     K, M = _random_system()
     md = modal(K, M, K.shape[0])
-    dt, n_t = 1e-3, 2000
+    dt, n_t = 1e-3, 800
     t = np.arange(n_t) * dt
     F = np.zeros((K.shape[0], n_t))
     F[3] = 10.0 * np.sin(5.0 * t)

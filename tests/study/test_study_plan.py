@@ -108,6 +108,11 @@ def test_bad_random_draw_is_a_failed_run_not_a_study_error():
      "grid.analysis.speeds_kmh"),
     (_study(combine="sample"), "<root>"),
     (_study(gird={"a": [1]}), "gird"),
+    ({"base": "no-such-scenario.toml"}, "base"),
+    (_study(combine="sample", sample=3, replicates=2), "<root>"),
+    (_study(overrides={"road.iri_m_per_kmh": 2.0}), "overrides.road.iri_m_per_kmh"),
+    (_study(overrides={"road.iri_m_per_km": 2.0}, grid={"road.iri_m_per_km": [1.0]}),
+     "overrides.road.iri_m_per_km"),
 ])
 def test_bad_study_is_one_input_error_naming_the_key(study, field):
     with pytest.raises(InputError) as err:

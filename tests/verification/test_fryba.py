@@ -5,6 +5,7 @@ The finite-element chain is compared with it in tests/coupling/test_fryba_moving
 
 import numpy as np
 import pytest
+
 from bridgedyn.verification import fryba_daf, fryba_deflection
 
 

@@ -47,7 +47,7 @@ def main(argv: list[str] | None = None) -> int:
     _load_commands()
     args = sys.argv[1:] if argv is None else list(argv)
     try:
-        # Without standalone mode, Typer/Click return a command's typer.Exit code instead of raising.
+        # Without standalone mode Typer returns a command's typer.Exit code instead of raising.
         status = app(args=args, prog_name="bridgedyn", standalone_mode=False)
     except InputError as exc:
         typer.echo(f"error: {exc}", err=True)

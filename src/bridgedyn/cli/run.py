@@ -128,15 +128,14 @@ def run(
             if table.note:
                 console.print(Text(table.note, style="dim"))
             console.print()
-        console.print(f"results written to {out}/ ({store.RESULTS_FILE}, {store.SUMMARY_FILE}, "
-                      f"{store.SCENARIO_FILE}, {store.PROVENANCE_FILE}"
-                      f"{'' if no_figures else ', figures/'})")
+        console.print(Text(f"results written to {out}/ ({store.RESULTS_FILE}, "
+                           f"{store.SUMMARY_FILE}, {store.SCENARIO_FILE}, {store.PROVENANCE_FILE}"
+                           f"{'' if no_figures else ', figures/'})"))
     if not is_trusted(result):
         err.print("[bold red]WARNING: these results cannot be trusted as they stand:[/]")
-        for r in result.runs:
-            if not r.converged:
-                err.print(f"[red]  {r.speed_kmh:g} km/h: did not converge in "
-                          f"{len(r.iterations)} iterations[/]")
+        unconverged = [f"{r.speed_kmh:g}" for r in result.runs if not r.converged]
+        if unconverged:
+            err.print(f"[red]  not converged at {', '.join(unconverged)} km/h[/]")
         for w in all_warnings(result):
             err.print(f"[red]  {escape(w)}[/]")
         raise typer.Exit(code=1)

@@ -25,7 +25,8 @@ def verify(
 
     Cases: Frýba's moving force, Yang & Yau's sprung mass (with a damped
     suspension and a ramp), a half car, the modal bridge, the energy balance,
-    the iteration against the coupled solver, the 3C truck's frequencies.
+    the iteration against the coupled solver, the 3C truck's frequencies and a
+    curved span's frequencies.
     Exit status 0 if every case passes, 1 otherwise.
     """
     from bridgedyn.verification.report import REPORT_FILE

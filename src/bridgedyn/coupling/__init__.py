@@ -19,7 +19,12 @@ from bridgedyn.coupling.moving_load import (
 )
 from bridgedyn.coupling.path import VehiclePath
 from bridgedyn.coupling.results import IterationRecord, SpeedRun, StationHistories
-from bridgedyn.coupling.time_step import check_time_step, choose_time_step
+from bridgedyn.coupling.time_step import (
+    check_time_step,
+    choose_time_step,
+    profile_wavelength_min,
+    run_time_step,
+)
 
 __all__ = [
     "LOAD_MODES",
@@ -38,9 +43,11 @@ __all__ = [
     "deck_load_history",
     "deviation_percent",
     "force_spectrum",
+    "profile_wavelength_min",
     "run_crawl",
     "run_iterative",
     "run_moving_force",
+    "run_time_step",
     "srss_deviation",
     "wheel_deck_forces",
 ]

@@ -73,12 +73,13 @@ class BandedNewmark:
         eff = self._M * c0 + (1.0 + alpha) * (self._C * c3 + self._K)
         self._chol = np.asfortranarray(sla.cholesky_banded(eff, lower=False))
         self._mass = np.asfortranarray(sla.cholesky_banded(self._M, lower=False))
+        self._two_step = None
 
     def initial_acceleration(self, u, v, f) -> np.ndarray:
         """Acceleration from the equation of motion at t = 0 (permuted vectors)."""
         bw = self.bandwidth
         r = f - dsbmv(bw, 1.0, self._C, v) - dsbmv(bw, 1.0, self._K, u)
-        a, info = dpbtrs(self._mass, r)
+        a, _ = dpbtrs(self._mass, r)
         return a
 
     def step(self, u, v, a, f_now, f_next):
@@ -93,10 +94,37 @@ class BandedNewmark:
         rhs += (1.0 + al) * f_next
         if al != 0.0:
             rhs -= al * f_now
-        u1, info = dpbtrs(self._chol, rhs, overwrite_b=1)
+        u1, _ = dpbtrs(self._chol, rhs, overwrite_b=1)
         a1 = c0 * (u1 - u) - c1 * v - c2 * a
         v1 = v + self.dt * ((1.0 - self.gamma) * a + self.gamma * a1)
         return u1, v1, a1
+
+
+    # --------------------------------------------------- displacement-only form
+    def two_step(self):
+        """Banded operators of the equivalent three-level displacement form (α = 0).
+
+        Newmark's (β, γ) scheme is, eliminating v and a (Zienkiewicz & Taylor, The
+        Finite Element Method, vol. 1, §18.3; checked against :class:`Newmark` in the
+        tests),
+
+        ``L u_{n+1} = B1 u_n + B2 u_{n-1} + h² (β f_{n+1} + c1 f_n + c2 f_{n-1})`` with
+        ``L = M + γ h C + β h² K``, ``B1 = 2M − (1 − 2γ) h C − c1 h² K``,
+        ``B2 = −M + (1 − γ) h C − c2 h² K``, ``c1 = 1/2 − 2β + γ``, ``c2 = 1/2 + β − γ``:
+        two banded products and one banded solve per step.
+        """
+        if self.alpha != 0.0:
+            return None
+        if self._two_step is None:
+            b, g, h = self.beta, self.gamma, self.dt
+            c1, c2 = 0.5 - 2.0 * b + g, 0.5 + b - g
+            L = self._M + g * h * self._C + b * h * h * self._K
+            B1 = 2.0 * self._M - (1.0 - 2.0 * g) * h * self._C - c1 * h * h * self._K
+            B2 = -self._M + (1.0 - g) * h * self._C - c2 * h * h * self._K
+            chol = np.asfortranarray(sla.cholesky_banded(L, lower=False))
+            self._two_step = (chol, np.asfortranarray(B1), np.asfortranarray(B2),
+                              (h * h * b, h * h * c1, h * h * c2))
+        return self._two_step
 
 
 def banded_or_none(M, C, K, dt, *, beta=None, gamma=None, alpha=0.0, max_band: int = 200):

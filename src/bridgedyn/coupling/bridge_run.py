@@ -30,6 +30,8 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
+from scipy.linalg.blas import dsbmv
+from scipy.linalg.lapack import dpbtrs
 
 from bridgedyn.coupling.banded_newmark import banded_or_none
 from bridgedyn.coupling.deck_operators import StepOperator
@@ -85,11 +87,12 @@ class BridgeSolver:
 
     def __init__(self, K, M, C, rayleigh, modes, dt: float, *, integrator: str = "newmark",
                  beta=None, gamma=None, alpha: float = 0.0, static_correction: bool = True,
-                 k_factor=None) -> None:
+                 k_inverse_columns=None) -> None:
         self.n = K.shape[0]
         self.dt = float(dt)
         self.integrator = integrator
-        self._k_factor = k_factor
+        # K^-1[:, S] provider (a bridge cache's, shared by the speeds), else our own.
+        self._k_inverse_columns = k_inverse_columns
         if integrator == "newmark":
             self._banded = banded_or_none(M, C, K, dt, beta=beta, gamma=gamma, alpha=alpha)
             self._nm = None if self._banded is not None else \
@@ -100,26 +103,21 @@ class BridgeSolver:
             self._static_correction = bool(static_correction)
             self._phi = np.asarray(modes.phi)
             self._omega = np.asarray(modes.omega)
-            self._kinv_cols: dict[bytes, np.ndarray] = {}
             self._out_cache: dict = {}
             self._K = K
         else:
             raise InputError("analysis.integrator", integrator, "'newmark' or 'modal'")
 
     # ------------------------------------------------------------------ helpers
-    def _k_solve(self, B: np.ndarray) -> np.ndarray:
-        if self._k_factor is None:
-            self._k_factor = spla.splu(sp.csc_matrix(self._K))
-        return self._k_factor.solve(B)
-
     def _residual(self, D: np.ndarray, S: np.ndarray) -> np.ndarray:
-        """R[D, S] = K^-1[D, S] − Φ_D Ω^-2 Φ_Sᵀ, with K^-1[:, S] cached per S."""
-        key = S.tobytes()
-        if key not in self._kinv_cols:
+        """R[D, S] = K^-1[D, S] − Φ_D Ω^-2 Φ_Sᵀ."""
+        if self._k_inverse_columns is None:
+            lu = spla.splu(sp.csc_matrix(self._K))
             E = np.zeros((self.n, S.size))
             E[S, np.arange(S.size)] = 1.0
-            self._kinv_cols = {key: self._k_solve(E)}
-        X = self._kinv_cols[key]
+            X = np.hstack([lu.solve(E[:, j:j + 64]) for j in range(0, S.size, 64)])
+        else:
+            X = self._k_inverse_columns(S)
         return X[D] - (self._phi[D] / self._omega ** 2) @ self._phi[S].T
 
     # ---------------------------------------------------------------------- run
@@ -169,11 +167,10 @@ class BridgeSolver:
             inv[nm.perm] = np.arange(n)
             F = sp.csc_matrix(F[nm.perm])
             D = inv[D]
-        ptr, idx, val = F.indptr, F.indices, F.data
-
-        def column(i: int) -> np.ndarray:
+        def column(i: int, P=F) -> np.ndarray:
             f = np.zeros(n)
-            f[idx[ptr[i]:ptr[i + 1]]] = val[ptr[i]:ptr[i + 1]]
+            p0, p1 = P.indptr[i], P.indptr[i + 1]
+            f[P.indices[p0:p1]] = P.data[p0:p1]
             return f
 
         u = np.zeros(n)
@@ -181,12 +178,38 @@ class BridgeSolver:
         f = column(0)
         a = nm.initial_acceleration(u, v, f) if f.any() else np.zeros(n)
         buf = np.empty((D.size, min(CHUNK, n_t)))
+        buf[:, 0] = 0.0
+        two = self._banded.two_step() if self._banded is not None else None
+        if two is None or n_t < 3:
+            start = 0
+            for i in range(n_t):
+                if i > 0:
+                    f_next = column(i)
+                    u, v, a = nm.step(u, v, a, f, f_next)
+                    f = f_next
+                j = i - start
+                buf[:, j] = u[D]
+                if j == buf.shape[1] - 1 or i == n_t - 1:
+                    rec.consume(start, buf[:, :j + 1])
+                    start = i + 1
+            return
+        # Step 1 by the three-vector form, then the displacement-only recurrence.
+        u_prev = u
+        u, _, _ = nm.step(u, v, a, f, column(1))
+        buf[:, 1] = u[D]
+        chol, B1, B2, (w1, w0, wm) = two
+        bw = nm.bandwidth
+        # G[:, i] = h² (β f_i + c1 f_{i-1} + c2 f_{i-2}), the load term of step i.
+        G = sp.csc_matrix(F * w1 + F @ (sp.diags(np.ones(n_t - 1), 1, shape=(n_t, n_t)) * w0)
+                          + F @ (sp.diags(np.ones(n_t - 2), 2, shape=(n_t, n_t)) * wm))
         start = 0
-        for i in range(n_t):
-            if i > 0:
-                f_next = column(i)
-                u, v, a = nm.step(u, v, a, f, f_next)
-                f = f_next
+        for i in range(2, n_t):
+            rhs = dsbmv(bw, 1.0, B1, u)
+            rhs = dsbmv(bw, 1.0, B2, u_prev, beta=1.0, y=rhs, overwrite_y=1)
+            p0, p1 = G.indptr[i], G.indptr[i + 1]
+            rhs[G.indices[p0:p1]] += G.data[p0:p1]
+            u_prev = u
+            u, _ = dpbtrs(chol, rhs, overwrite_b=1)
             j = i - start
             buf[:, j] = u[D]
             if j == buf.shape[1] - 1 or i == n_t - 1:

@@ -31,6 +31,16 @@ The bridge is either the full model (``M, C, K``: direct Newmark) or its
 retained modes (``modal``: the modal equations, diagonal, no static correction
 — the truncated modes are left out of the coupled response).
 
+The tyre force acts vertically (deck e_z) at the wheel; the loads the vertical
+contact does not carry — the centrifugal force with its moment and the
+superelevation and centroid-depth terms of the static wheel loads — are applied
+as an uncoupled moving load, exactly as the iterative method's ``"wheels"``
+mode applies them (:func:`bridgedyn.coupling.moving_load.wheel_deck_forces`).
+A negative contact force (lift-off) is not modelled: the run warns.
+:func:`run_coupled` is the speed run (same inputs and :class:`SpeedRun` as
+:func:`bridgedyn.coupling.iteration.run_iterative`); :func:`method_runner` maps
+``analysis.method`` to the run function of each method.
+
 Units: kN, m, s, t throughout.
 
 References
@@ -602,10 +612,10 @@ def run_coupled(bridge, vehicles, profile, *, speed: float, lane_offset: float =
     """
     from bridgedyn.coupling.crawl import run_crawl
     from bridgedyn.coupling.deviation import force_spectrum
-    from bridgedyn.coupling.iteration import IterationOptions, _wavelength_min
+    from bridgedyn.coupling.iteration import IterationOptions
     from bridgedyn.coupling.moving_load import condensed_deck_forces
     from bridgedyn.coupling.setup import bridge_cache
-    from bridgedyn.coupling.time_step import check_time_step, choose_time_step
+    from bridgedyn.coupling.time_step import profile_wavelength_min, run_time_step
     from bridgedyn.units import ms_to_kmh
     from bridgedyn.vehicle import condense_to_centre, vehicle_modes
 
@@ -622,16 +632,13 @@ def run_coupled(bridge, vehicles, profile, *, speed: float, lane_offset: float =
     ops = cache.operators
     modes = cache.modes(opt.n_modes)
     warn: list[str] = []
-    lam_min = _wavelength_min(profile)
+    lam_min = profile_wavelength_min(profile)
     f_veh = max(float(np.max(vehicle_modes(e.vehicle).frequencies_hz)) for e in entries)
     f_br = float(np.max(modes.frequencies_hz))
     v_max = max(speed if e.speed is None else e.speed for e in entries)
-    if opt.dt is None:
-        dt, _ = choose_time_step(f_veh, f_br, v_max, lam_min,
-                                 points_per_period=opt.points_per_period)
-    else:
-        dt = opt.dt
-        warn += check_time_step(dt, f_veh, f_br, v_max, lam_min)
+    dt, notes = run_time_step(f_veh, f_br, v_max, lam_min, dt=opt.dt,
+                              points_per_period=opt.points_per_period)
+    warn += notes
     width = deck_width if deck_width is not None else getattr(bridge, "deck_width", None)
     traffic = build_traffic(entries, dt=dt, deck_length=bridge.deck_length,
                             entry_station=entry_station, approach_length=approach_length,

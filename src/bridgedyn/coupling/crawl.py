@@ -75,8 +75,11 @@ def run_crawl(bridge, vehicle, *, lane_offset: float = 0.0, direction: str = "fo
     cache = bridge_cache(bridge)
     if history_stations is None:
         history_stations = tuple(0.5 * (a + b) for a, b in bridge.spans)
+    # Keyed by what the crawl depends on (not by object identity, which can be reused).
+    shape = np.concatenate([vehicle.static_wheel_loads(), vehicle.wheel_x, vehicle.wheel_y,
+                            [vehicle.cm_height]])
     key = (float(lane_offset), direction, entry_station, load_mode,
-           tuple(history_stations), spacing, id(vehicle))
+           tuple(float(s) for s in history_stations), spacing, shape.tobytes())
     if key in cache.crawl:
         return cache.crawl[key]
     if spacing is None:
@@ -96,12 +99,11 @@ def run_crawl(bridge, vehicle, *, lane_offset: float = 0.0, direction: str = "fo
         g = condensed_deck_forces(vehicle, P, path, ops.geometry(path.cm_station),
                                   centrifugal="none")
     F = deck_load_history(bridge, path, g, load_mode, operators=ops).tocsc()
-    lu = cache.k_factor()
     O = outputs.operator
     Y = np.empty((O.shape[0], path.n_t))
     for a in range(0, path.n_t, _BLOCK):
         b = min(a + _BLOCK, path.n_t)
-        X = lu.solve(F[:, a:b].toarray())
+        X = cache.k_solve(F[:, a:b].toarray())
         Y[:, a:b] = O @ X
     env = outputs.envelopes(Y.max(axis=1), Y.min(axis=1), len(bridge.spans))
     result = CrawlResult(cm_station=path.cm_station,

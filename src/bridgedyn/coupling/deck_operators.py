@@ -185,12 +185,12 @@ class DeckOperators:
                 if N.ndim == 2:
                     N = N[None]
                 L6 = np.zeros((6, 6))
-                L6[:3, :3] = L6[3:, 3:] = lam                                  # global -> local
-                L12 = np.kron(np.eye(4), lam)                                  # local -> global: L12ᵀ
+                L6[:3, :3] = L6[3:, 3:] = lam                  # global -> local
+                L12 = np.kron(np.eye(4), lam)                  # its transpose: local -> global
                 # free = Tbᵀ L12ᵀ Nᵀ L6 P g
-                chain = np.einsum("ij,mjk->mik", L6, P[sel])                   # (m, 6, 6)
-                f_loc = np.einsum("mri,mrq->miq", N, chain)                    # (m, 12, 6)
-                f_glob = np.einsum("ij,miq->mjq", L12, f_loc)                  # (m, 12, 6)
+                chain = np.einsum("ij,mjk->mik", L6, P[sel])   # (m, 6, 6)
+                f_loc = np.einsum("mri,mrq->miq", N, chain)    # (m, 12, 6)
+                f_glob = np.einsum("ij,miq->mjq", L12, f_loc)  # (m, 12, 6)
                 rows[sel, :cols.size] = cols
                 W[sel, :cols.size, :] = np.einsum("ic,miq->mcq", Tb, f_glob)
         else:

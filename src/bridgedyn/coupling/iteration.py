@@ -49,16 +49,15 @@ from bridgedyn.coupling.deviation import force_spectrum, srss_deviation
 from bridgedyn.coupling.moving_load import (
     LOAD_MODES,
     condensed_deck_forces,
-    deck_load_history,
     wheel_deck_forces,
 )
 from bridgedyn.coupling.path import VehiclePath
 from bridgedyn.coupling.results import IterationRecord, SpeedRun
 from bridgedyn.coupling.setup import bridge_cache
-from bridgedyn.coupling.time_step import check_time_step, choose_time_step
+from bridgedyn.coupling.time_step import profile_wavelength_min, run_time_step
+from bridgedyn.coupling.vehicle_run import VehicleFilter
 from bridgedyn.errors import InputError, require_positive
 from bridgedyn.units import ms_to_kmh
-from bridgedyn.coupling.vehicle_run import VehicleFilter
 from bridgedyn.vehicle import condense_to_centre, vehicle_modes
 
 
@@ -138,25 +137,8 @@ class IterationOptions:
             require_positive(p + "dt", self.dt)
 
 
-def _wavelength_min(profile) -> float:
-    """Shortest wavelength that matters in the profile [m].
-
-    The profile's own ``wavelength_min`` if it has one, else the wavelength
-    below which 1 % of the slope variance lies, from the Hann-windowed
-    periodogram of track 0 (the window keeps the leakage of the profile's
-    ends out of the short waves).
-    """
-    lam = getattr(profile, "wavelength_min", None)
-    if lam is not None:
-        return float(lam)
-    z = np.asarray(profile.elevation, dtype=float)[0]
-    dx = float(np.mean(np.diff(profile.x)))
-    n = np.fft.rfftfreq(z.size, dx)
-    slope_power = np.abs(np.fft.rfft((z - z.mean()) * np.hanning(z.size))) ** 2 * n ** 2
-    cum = np.cumsum(slope_power)
-    if not cum[-1] > 0.0:
-        return 2.0 * dx * 10.0
-    return float(1.0 / n[np.searchsorted(cum, 0.99 * cum[-1])])
+#: Kept for callers of the first version; use :func:`profile_wavelength_min`.
+_wavelength_min = profile_wavelength_min
 
 
 def _road_under_wheels(profile, path: VehiclePath, approach: str) -> tuple[np.ndarray, list]:
@@ -228,15 +210,12 @@ def run_iterative(bridge, vehicle, profile, *, speed: float, lane_offset: float 
     ops = cache.operators
     modes = cache.modes(opt.n_modes)
     run_warnings: list[str] = []
-    lam_min = _wavelength_min(profile)
+    lam_min = profile_wavelength_min(profile)
     f_veh = float(np.max(vehicle_modes(vehicle).frequencies_hz))
     f_br = float(np.max(modes.frequencies_hz))
-    if opt.dt is None:
-        dt, _ = choose_time_step(f_veh, f_br, speed, lam_min,
-                                 points_per_period=opt.points_per_period)
-    else:
-        dt = opt.dt
-        run_warnings += check_time_step(dt, f_veh, f_br, speed, lam_min)
+    dt, notes = run_time_step(f_veh, f_br, speed, lam_min, dt=opt.dt,
+                              points_per_period=opt.points_per_period)
+    run_warnings += notes
     path = VehiclePath(speed=speed, dt=dt, deck_length=bridge.deck_length,
                        wheel_x=vehicle.wheel_x, wheel_y=vehicle.wheel_y,
                        lane_offset=lane_offset, direction=direction,
@@ -248,7 +227,8 @@ def run_iterative(bridge, vehicle, profile, *, speed: float, lane_offset: float 
     asm = bridge.assembly
     solver = BridgeSolver(asm.K, asm.M, C, (a0, a1), modes, dt, integrator=opt.integrator,
                           beta=opt.beta, gamma=opt.gamma, alpha=opt.alpha,
-                          static_correction=opt.static_correction, k_factor=cache.k_factor())
+                          static_correction=opt.static_correction,
+                          k_inverse_columns=cache.k_inverse_columns)
     # Load and read-out operators: the CM (and wheel) station sequence is the same every iteration.
     cm_mode = opt.load_mode if opt.load_mode != "wheels" else "consistent"
     cm_op = ops.at(path.cm_station, cm_mode)

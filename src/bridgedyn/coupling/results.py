@@ -62,6 +62,8 @@ class IterationRecord:
     deck_forces : ndarray (6, n_t)
         [Fx, Fy, Fz, Mx, My, Mz] applied at the CM station about the section
         centroid, deck frame [kN, kN·m] (eqs. 4-8; zero while the CM is off the deck).
+        With ``load_mode="wheels"`` this is the condensed equivalent of the wheel
+        loads actually applied (it is what eq. 10 compares).
     spectrum_frequency_hz, spectrum_amplitude : ndarray (n_f,)
         One-sided FFT amplitude of F_z (the applied vertical force) [Hz, kN].
     histories : StationHistories
@@ -110,7 +112,8 @@ class SpeedRun:
     iterations : tuple of IterationRecord
         Every iteration, first = rigid deck.
     converged : bool
-        |eq. 10 deviation| of the last iteration below the tolerance.
+        |eq. 10 deviation| of the last iteration below the tolerance (always True
+        for ``method="moving-force"``, which does not iterate).
     warnings : tuple of str
         Anything that makes the result less trustworthy (non-convergence,
         coarse time step, wheel lift-off...).

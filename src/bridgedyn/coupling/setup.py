@@ -31,7 +31,7 @@ class BridgeCache:
         self._modes: dict[int, object] = {}
         self._outputs: dict[tuple, Outputs] = {}
         self._k_factor = None
-        self._static: dict[str, np.ndarray] = {}
+        self._static: dict = {}
         self.crawl: dict[tuple, object] = {}
 
     @property
@@ -56,10 +56,25 @@ class BridgeCache:
             self._k_factor = spla.splu(sp.csc_matrix(self.bridge.assembly.K))
         return self._k_factor
 
+    def k_solve(self, B: np.ndarray) -> np.ndarray:
+        """``K^-1 B`` (B (n,) or (n, k)) with the cached factor, in blocks of columns."""
+        return solve_in_blocks(self.k_factor().solve, B)
+
+    def k_inverse_columns(self, S: np.ndarray) -> np.ndarray:
+        """``K^-1[:, S]`` (n_free, |S|), cached for the last S asked (the loaded DOFs)."""
+        key = np.asarray(S, dtype=int).tobytes()
+        if self._static.get("S") != key:
+            n = self.bridge.assembly.n_free
+            E = np.zeros((n, len(S)))
+            E[np.asarray(S, dtype=int), np.arange(len(S))] = 1.0
+            self._static["S"] = key
+            self._static["Kinv_S"] = self.k_solve(E)
+        return self._static["Kinv_S"]
+
     def self_weight_state(self) -> np.ndarray:
         """Static displacement under self-weight [m, rad], (n_free,)."""
         if "u" not in self._static:
-            self._static["u"] = self.k_factor().solve(self.bridge.self_weight())
+            self._static["u"] = self.k_solve(self.bridge.self_weight())
         return self._static["u"]
 
     def outputs(self, history_stations: tuple[float, ...]) -> Outputs:
@@ -68,6 +83,19 @@ class BridgeCache:
         if key not in self._outputs:
             self._outputs[key] = Outputs.build(self.bridge, self.operators, key)
         return self._outputs[key]
+
+
+#: Right-hand sides per SuperLU call: one big block is slow (its internal BLAS calls
+#: thrash when the threads are oversubscribed); 64 columns at a time is ~10x faster.
+_SOLVE_BLOCK = 64
+
+
+def solve_in_blocks(solve, B: np.ndarray, block: int = _SOLVE_BLOCK) -> np.ndarray:
+    """``solve(B)`` column block by column block."""
+    B = np.asarray(B, dtype=float)
+    if B.ndim == 1 or B.shape[1] <= block:
+        return solve(B)
+    return np.hstack([solve(B[:, j:j + block]) for j in range(0, B.shape[1], block)])
 
 
 class _Truncated:

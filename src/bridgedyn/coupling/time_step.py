@@ -12,6 +12,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from bridgedyn.errors import InputError, require_positive
 
 
@@ -62,8 +64,9 @@ def choose_time_step(f_vehicle_max_hz: float, f_bridge_max_hz: float, speed: flo
     raw = 1.0 / (points_per_period * f_max)
     scale = 10.0 ** (math.floor(math.log10(raw)) - 2)
     dt = math.floor(raw / scale) * scale
-    reasons = (f"dt = {dt:.4g} s: {points_per_period} steps per period of the {limits[0][1]} "
-               "(governing)",) + tuple(f"also resolved: {text}" for _, text in limits[1:])
+    governing = (f"dt = {dt:.4g} s: {points_per_period} steps per period of the "
+                 f"{limits[0][1]} (governing)")
+    reasons = (governing, *(f"also resolved: {text}" for _, text in limits[1:]))
     return dt, reasons
 
 
@@ -84,3 +87,37 @@ def check_time_step(dt: float, f_vehicle_max_hz: float, f_bridge_max_hz: float, 
                        f"steps per period (at least {points_per_period} wanted): "
                        "the response at that frequency is not accurate")
     return out
+
+
+def run_time_step(f_vehicle_max_hz: float, f_bridge_max_hz: float, speed: float,
+                  wavelength_min: float, *, dt: float | None = None,
+                  points_per_period: int = 20) -> tuple[float, list[str]]:
+    """The step of a run: chosen (:func:`choose_time_step`) when ``dt`` is None, else the
+    user's ``dt`` with the warnings of :func:`check_time_step`. Returns (dt, warnings)."""
+    if dt is None:
+        chosen, _ = choose_time_step(f_vehicle_max_hz, f_bridge_max_hz, speed, wavelength_min,
+                                     points_per_period=points_per_period)
+        return chosen, []
+    return float(dt), check_time_step(dt, f_vehicle_max_hz, f_bridge_max_hz, speed,
+                                      wavelength_min)
+
+
+def profile_wavelength_min(profile) -> float:
+    """Shortest wavelength that matters in a road profile [m].
+
+    The profile's own ``wavelength_min`` if it has one, else the wavelength
+    below which 1 % of the slope variance lies, from the Hann-windowed
+    periodogram of track 0 (the window keeps the leakage of the profile's
+    ends out of the short waves).
+    """
+    lam = getattr(profile, "wavelength_min", None)
+    if lam is not None:
+        return float(lam)
+    z = np.asarray(profile.elevation, dtype=float)[0]
+    dx = float(np.mean(np.diff(profile.x)))
+    n = np.fft.rfftfreq(z.size, dx)
+    slope_power = np.abs(np.fft.rfft((z - z.mean()) * np.hanning(z.size))) ** 2 * n ** 2
+    cum = np.cumsum(slope_power)
+    if not cum[-1] > 0.0:
+        return 20.0 * dx          # a flat profile: no road limit beyond its sampling
+    return float(1.0 / n[np.searchsorted(cum, 0.99 * cum[-1])])

@@ -204,26 +204,11 @@ def _global_attrs(result, runs) -> dict[str, object]:
     }
 
 
-def netcdf_engine() -> str:
-    """The xarray engine used for writing: "h5netcdf" (netCDF-4/HDF5), needs h5py.
-
-    h5netcdf >= 1.4 no longer installs h5py itself; without it the file is
-    written by SciPy as netCDF-3 (64-bit offsets, no compression), which
-    xarray reads the same way. The engine used is stored in the file's
-    ``netcdf_engine`` attribute.
-    """
-    import importlib.util
-
-    return "h5netcdf" if importlib.util.find_spec("h5py") is not None else "scipy"
-
-
 def write_netcdf(ds: xr.Dataset, path: str | Path) -> None:
-    """Write ``ds`` to ``path`` (h5netcdf engine, float arrays compressed; see netcdf_engine)."""
-    engine = netcdf_engine()
-    ds = ds.assign_attrs(netcdf_engine=engine)
-    if engine == "h5netcdf":
-        encoding = {name: {"zlib": True, "complevel": 4}
-                    for name, v in ds.data_vars.items() if v.dtype.kind == "f" and v.size > 1000}
-        ds.to_netcdf(path, engine="h5netcdf", encoding=encoding)
-    else:
-        ds.to_netcdf(path, engine="scipy", format="NETCDF3_64BIT")
+    """Write ``ds`` to ``path`` as netCDF-4 (h5netcdf engine), large float arrays compressed.
+
+    The caller writes to a temporary name and renames (see :mod:`bridgedyn.results.store`).
+    """
+    encoding = {name: {"zlib": True, "complevel": 4}
+                for name, v in ds.data_vars.items() if v.dtype.kind == "f" and v.size > 1000}
+    ds.to_netcdf(path, engine="h5netcdf", encoding=encoding)

@@ -189,7 +189,10 @@ class StudyInput(Frozen):
         if not p.is_absolute():
             p = Path(self.folder) / p
         if p.suffix == ".toml" or p.is_file():
-            return read_toml(p)
+            try:
+                return read_toml(p)
+            except InputError as exc:
+                raise InputError("base", str(p), exc.allowed) from None
         from bridgedyn.inputs import examples
 
         if self.base in examples.names():

@@ -501,47 +501,58 @@ def case_vehicle_modes(fast: bool = True) -> CaseResult:
 def case_curved_beam(fast: bool = True) -> CaseResult:
     """Out-of-plane frequencies of a horizontally curved fork-supported span (bridge builder).
 
-    Culver (1967), J. Struct. Div. ASCE 93(ST2), without warping and torsional
-    rotary inertia: ω_n² = EI λ² (λ² − 1)² / (m R⁴ (λ² + EI/GJ)), λ = nπ/Φ.
-    The same closed form verifies the frame element in tests/bridge; here the
-    span goes through the bridge builder (alignment, fork bearings, mode
-    classification).
+    A circular arc of radius R and angle Φ on fork supports (translations and
+    twist restrained, bending rotations free, no warping): ``w = R a sin(λθ)``,
+    ``φ = B sin(λθ)`` with λ = nπ/Φ is exact, so ω² is the lower eigenvalue of
+    ``(1/R²) [[EI λ⁴ + GJ λ², (EI + GJ) λ²], [(EI + GJ) λ², EI + GJ λ²]]``
+    against ``diag(m R², I_m)`` (Culver 1967, J. Struct. Div. ASCE 93(ST2),
+    with the torsional rotary inertia I_m; derivation in
+    docs/verification-frame.md). The same closed form verifies the frame
+    element in tests/bridge; here the span goes through the bridge builder
+    (alignment, fork bearings as stiff springs, mode classification).
     """
+    import scipy.linalg as sla
+
     from bridgedyn.inputs.base import validate
     from bridgedyn.inputs.bridge import BridgeInput
 
     t0 = time.perf_counter()
     R, phi_arc = 20.0, np.pi / 2.0
-    E, Gm, A, IV, IL, J, m = 3.0e7, 1.2e7, 1.0, 0.1, 0.3, 0.2, 2.5
+    E, Gm, A, IV, IL, J, m, Im = 3.0e7, 1.2e7, 1.0, 0.1, 0.3, 0.2, 2.5, 0.4
     length = R * phi_arc
     n_el = 32 if fast else 64
     data = {"element_length": length / n_el,
             "material": {"E": E, "poisson": E / (2.0 * Gm) - 1.0, "density": m / A},
             "damping": {"ratio": 0.0, "modes": [1, 2]},
             "sections": {"arc": {"area": A, "inertia_vertical": IV, "inertia_lateral": IL,
-                                 "torsion_constant": J, "rotational_mass_per_length": 1e-5}},
+                                 "torsion_constant": J, "rotational_mass_per_length": Im}},
             "spans": [{"length": length, "radius": R, "section": "arc"}],
             "supports": [{"name": "E1", "kind": "abutment"}, {"name": "E2", "kind": "abutment"}],
             "bearings": [{"support": "E1", "type": "fixed", "rotation_x": "fixed"},
                          {"support": "E2", "type": "guided", "rotation_x": "fixed"}]}
     modes = validate(BridgeInput, data, "bridge").build().modes(12)
     EI, GJ = E * IV, Gm * J
-    lam = np.arange(1, 4) * np.pi / phi_arc
-    exact = np.sqrt(EI * lam**2 * (lam**2 - 1.0) ** 2 / (m * R**4 * (lam**2 + EI / GJ)))
+    exact = []
+    for lam in np.arange(1, 4) * np.pi / phi_arc:
+        K = np.array([[EI * lam**4 + GJ * lam**2, (EI + GJ) * lam**2],
+                      [(EI + GJ) * lam**2, EI + GJ * lam**2]]) / R**2
+        exact.append(np.sqrt(sla.eigh(K, np.diag([m * R**2, Im]), eigvals_only=True)[0]))
+    exact = np.array(exact)
     ours = np.array([w for w, t in zip(modes.omega, modes.types, strict=True)
                      if t.startswith("vertical") or t.startswith("torsion")])[:3]
     checks = tuple(Check(f"out-of-plane mode {k + 1}", float(exact[k]) / (2 * np.pi),
                          float(ours[k]) / (2 * np.pi), 0.005, "Hz") for k in range(3))
-    series = (Series("Culver (1967)", np.arange(1, 4), exact / (2 * np.pi), "o"),
+    series = (Series("Culver (1967), with rotary inertia", np.arange(1, 4),
+                     exact / (2 * np.pi), "o"),
               Series("bridgedyn (builder, 3D frame)", np.arange(1, 4), ours / (2 * np.pi), "x"))
     return CaseResult(
         key="curved-beam", title="Curved fork-supported span: out-of-plane frequencies",
-        reference="Culver (1967), J. Struct. Div. ASCE 93(ST2) (closed form, no warping); "
-                  "derivation in docs/verification-frame.md",
-        tolerance_reason=f"0.5 %: straight chords converge as h²; {n_el} chords",
+        reference="Culver (1967), J. Struct. Div. ASCE 93(ST2), closed form with torsional "
+                  "rotary inertia, no warping; derivation in docs/verification-frame.md",
+        tolerance_reason=f"0.5 %: straight chords converge as h²; {n_el} chords; the fork "
+                         "bearings are the builder's stiff springs, not exact constraints",
         checks=checks, series=series, xlabel="mode", ylabel="frequency [Hz]",
         seconds=time.perf_counter() - t0)
-
 
 #: Every case, in report order: key -> function(fast) -> CaseResult.
 CASES: dict[str, Callable[[bool], CaseResult]] = {

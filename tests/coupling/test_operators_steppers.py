@@ -78,3 +78,24 @@ def test_vehicle_filter_equals_rigid_deck_response():
     dyn = np.abs(ref.contact_forces - ref.static_wheel_loads[:, None]).max()
     assert np.abs(out.contact_forces - ref.contact_forces).max() < 1e-9 * dyn
     assert np.abs(out.u - ref.u).max() < 1e-9 * np.abs(ref.u).max()
+
+
+def test_bridge_solver_two_step_form_equals_newmark():
+    """The bridge run's displacement-only (three-level) Newmark recurrence and its
+    chunked recording give Newmark.run's displacements, envelopes included (1e-9)."""
+    from bridgedyn.coupling.bridge_run import BridgeSolver
+
+    b = beam(12.0, n_spans=2, element=1.5)
+    K, M = b.assembly.K, b.assembly.M
+    C = 0.3 * M + 1e-3 * K
+    n, n_t, dt = K.shape[0], 2600, 2e-3          # more than two recording chunks
+    rng = np.random.default_rng(1)
+    F = np.zeros((n, n_t))
+    F[rng.integers(0, n, 3)] = rng.normal(size=(3, n_t)) * 50.0
+    ref = Newmark(M, C, K, dt).run(F)
+    O = sp.csr_matrix(rng.normal(size=(4, n)))
+    rec = BridgeSolver(K, M, C, (0.3, 1e-3), None, dt).run(sp.csc_matrix(F), O, np.arange(4))
+    Y = O @ ref.u
+    scale = np.abs(Y).max()
+    assert np.abs(rec.history - Y).max() < 1e-9 * scale
+    assert np.abs(rec.maximum - Y.max(axis=1)).max() < 1e-9 * scale
