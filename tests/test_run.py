@@ -59,6 +59,15 @@ def test_history_station_off_the_deck_names_its_index(beam):
     assert err.value.field == "analysis.history_stations[1]"
 
 
+def test_lane_outside_the_deck_names_the_lane_offset(beam):
+    """The straight-beam deck is 10 m wide: a lane 4.5 m off the axis puts the outer wheels
+    at 4.5 + 1.1 = 5.6 m > 5 m, which is an error naming analysis.lane_offset."""
+    with pytest.raises(InputError) as err:
+        run_scenario(_fast(beam, lane_offset=4.5), speeds_kmh=[80.0])
+    assert err.value.field == "analysis.lane_offset"
+    assert "5.6" in str(err.value)
+
+
 def test_bad_speed_override_names_the_key(beam):
     with pytest.raises(InputError) as err:
         run_scenario(beam, speeds_kmh=[0.0])

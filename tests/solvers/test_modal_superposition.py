@@ -158,3 +158,38 @@ def test_bad_input():
 
     with pytest.raises(InputError, match="modes"):
         ModalSuperposition(K, M, Bad(), 0.02, 1e-3)
+
+
+def test_residual_lag_of_rayleigh_damping_on_a_node_to_node_load():
+    """A force jumping from node to node (the paper's `node` loading) on a Rayleigh-damped beam.
+
+    The truncated modes are not static under C = a0 M + a1 K: a1 K u' + K u = f makes
+    the residual response lag the load with time constant a1 (module notes). The
+    reference is direct Newmark on the full model at 400 steps per fundamental period
+    (its own error ~2e-5). With six modes, measured: the midspan-moment history error
+    is 1.7 % of the peak with the lag against 6.5 % without, and the peak moment is
+    within 4e-5 either way; the asserted bounds (a factor 2; 0.5 % on the peak) leave
+    margin for the platform's round-off.
+    """
+    asm, x = _simply_supported_beam()
+    md = modal(asm.K, asm.M, 6)
+    f1 = md.frequencies_hz[0]
+    dt = 1.0 / (400 * f1)
+    lever = _moving_force(asm, x, speed=0.1 * 2 * f1 * x[-1], dt=dt)
+    # Put each step's load on its nearest node only: the load jumps as in `node` mode.
+    F = np.zeros_like(lever)
+    F[np.argmax(np.abs(lever), axis=0), np.arange(F.shape[1])] = lever.sum(axis=0)
+    zeta = 0.05
+    w1, w2 = md.omega[0], md.omega[1]
+    a0, a1 = 2 * zeta * w1 * w2 / (w1 + w2), 2 * zeta / (w1 + w2)
+    ref = Newmark(asm.M, a0 * asm.M + a1 * asm.K, asm.K, dt).run(F)
+    op = asm.element_force_operator(9)
+    m_ref = (op @ ref.u)[10]
+    err, peak = {}, {}
+    for lag in (None, 0.0):
+        h = ModalSuperposition(asm.K, asm.M, md, (a0, a1), dt, static_lag=lag).run(F)
+        m = (op @ h.u)[10]
+        err[lag] = np.abs(m - m_ref).max() / np.abs(m_ref).max()
+        peak[lag] = abs(np.abs(m).max() / np.abs(m_ref).max() - 1)
+    assert err[0.0] > 2 * err[None]
+    assert peak[None] < 0.005

@@ -144,7 +144,7 @@ def build_bridge(inp, *, prefix: str = "bridge") -> BridgeModel:
         deck_elements=np.array(deck.elements), deck_element_stations=np.array(deck.el_stations),
         joints=joints, supports=supports, span_sections=laws,
         node_frames=np.array(fb.frames), damping_ratio=inp.damping.ratio,
-        damping_modes=tuple(inp.damping.modes))
+        damping_modes=tuple(inp.damping.modes), deck_width=inp.deck_width)
 
 
 @dataclass

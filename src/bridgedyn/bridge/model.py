@@ -143,6 +143,9 @@ class BridgeModel:
     damping_ratio : float
     damping_modes : (int, int)
         1-based modes of the Rayleigh damping.
+    deck_width : float or None
+        Width of the deck surface [m], centred on the deck axis; None if not given
+        (then no lane check is possible).
     """
 
     assembly: Assembly
@@ -161,6 +164,7 @@ class BridgeModel:
     node_frames: np.ndarray
     damping_ratio: float = 0.025
     damping_modes: tuple[int, int] = (1, 2)
+    deck_width: float | None = None
 
     # ------------------------------------------------------------- geometry
     def _check_station(self, station: float) -> float:

@@ -6,6 +6,11 @@ printed as one line ``error: <key> = <value>: <what is allowed>`` on stderr
 with exit status 2, never as a traceback.
 """
 
-from bridgedyn.cli.app import main
+from bridgedyn.threads import limit_blas_threads
+
+# Before anything imports NumPy (see bridgedyn.threads for the measured reason).
+limit_blas_threads()
+
+from bridgedyn.cli.app import main  # noqa: E402
 
 __all__ = ["main"]

@@ -28,6 +28,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.signal as sig
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from scipy.linalg.blas import dsbmv
@@ -36,7 +37,7 @@ from scipy.linalg.lapack import dpbtrs
 from bridgedyn.coupling.banded_newmark import banded_or_none
 from bridgedyn.coupling.deck_operators import StepOperator
 from bridgedyn.errors import InputError
-from bridgedyn.solvers.modal_superposition import ModalSuperposition
+from bridgedyn.solvers.modal_superposition import ModalSuperposition, residual_lag_filter
 from bridgedyn.solvers.newmark import Newmark
 
 #: Time steps per recording chunk.
@@ -105,6 +106,7 @@ class BridgeSolver:
             self._omega = np.asarray(modes.omega)
             self._out_cache: dict = {}
             self._K = K
+            self._lag = float(rayleigh[1])   # see ModalSuperposition: static_lag
         else:
             raise InputError("analysis.integrator", integrator, "'newmark' or 'modal'")
 
@@ -250,6 +252,8 @@ class BridgeSolver:
             Lpos[col, slot] = posS[F.indices]
             Lval[col, slot] = F.data
         F_S = sp.csr_matrix(F)[S].tocsc() if correct else None
+        lag = residual_lag_filter(self._lag, self.dt) if correct else None
+        zi = None
         for start in range(0, n_t, CHUNK):
             stop = min(start + CHUNK, n_t)
             sl = slice(start, stop)
@@ -257,7 +261,11 @@ class BridgeSolver:
             if A is not None:
                 Y = A @ Q[:, sl]
                 if B is not None:
-                    Y += np.asarray((F_S[:, sl].T @ B.T).T)
+                    Yr = np.asarray((F_S[:, sl].T @ B.T).T)
+                    if zi is None:
+                        zi = Yr[:, :1] * lag[2]
+                    Yr, zi = sig.lfilter(lag[0], lag[1], Yr, axis=1, zi=zi)
+                    Y += Yr
             reads = []
             for r, pos in zip(rec.readouts, rec.read_pos, strict=True):
                 rows = pos[sl]                                          # (c, k) into D

@@ -275,6 +275,8 @@ class BridgeInput(Frozen):
     superelevation: Finite | list[tuple[NonNegative, Finite]] = Field(
         0.0, description="cross slope, or [station, slope] pairs; + falls to the right")
     grade: float = Field(0.0, ge=-0.2, le=0.2, description="longitudinal slope dz/ds")
+    deck_width: Positive | None = Field(
+        None, description="width of the deck surface [m]; lanes and wheels must lie on it")
     element_length: Positive | None = Field(None, description="deck element length [m]")
     lumped_mass: bool = False
     bearing_stiffness: Positive | None = Field(
