@@ -78,3 +78,37 @@ def test_result_is_frozen(beam):
     res = run_scenario(_fast(beam), speeds_kmh=[80.0])
     with pytest.raises(dataclasses.FrozenInstanceError):
         res.seed = 1
+
+
+def _with_traffic(beam, traffic, **analysis):
+    data = beam.model_dump(mode="json", exclude_none=True)
+    data["analysis"].update(analysis)
+    data["traffic"] = traffic
+    return load_scenario(data)
+
+
+def test_traffic_runs_coupled_with_every_wheel(beam):
+    """A second 3C truck in the other lane, driving the other way: the coupled run has the
+    contact forces of both trucks' 12 wheels, and the second truck's wheels start on the far
+    end of the deck (station 30 m)."""
+    sc = _with_traffic(beam, [{"lane_offset": -2.5, "direction": "reverse", "delay_s": 0.2}],
+                       method="coupled", speeds_kmh=[60.0])
+    run = run_scenario(sc).runs[0]
+    assert run.method == "coupled"
+    assert run.iterations[0].contact_forces.shape[0] == 12
+    assert run.wheel_stations[6:, 0].min() > 30.0
+
+
+def test_traffic_needs_the_coupled_method(beam):
+    sc = _with_traffic(beam, [{"lane_offset": -2.5}], method="iterative", speeds_kmh=[60.0])
+    with pytest.raises(InputError) as err:
+        run_scenario(sc)
+    assert err.value.field == "traffic"
+
+
+def test_vehicles_overlapping_at_entry_name_the_traffic_delay(beam):
+    sc = _with_traffic(beam, [{"lane_offset": 3.0, "delay_s": 0.1}], method="coupled",
+                       speeds_kmh=[60.0])
+    with pytest.raises(InputError) as err:
+        run_scenario(sc)
+    assert err.value.field == "traffic[0].delay_s"

@@ -159,7 +159,7 @@ def run_scenario(scenario: Scenario, *, speeds_kmh: list[float] | None = None,
     n_speeds = len(a.speeds_kmh)
     for k, v_kmh in enumerate(a.speeds_kmh):
         report = None if progress is None else _reporter(progress, v_kmh, k, n_speeds)
-        run = _run_speed(bridge, vehicle, profile, v_kmh, a, options, report)
+        run = _run_speed(bridge, vehicle, profile, v_kmh, a, options, report, scenario.traffic)
         # Keep the speed exactly as given (km/h -> m/s -> km/h may round).
         run = dataclasses.replace(run, speed_kmh=float(v_kmh))
         runs.append(run)
@@ -179,18 +179,25 @@ def _reporter(progress, speed_kmh: float, k: int, n_speeds: int):
     return report
 
 
-def _run_speed(bridge, vehicle, profile, speed_kmh: float, a, options, report):
-    from bridgedyn.coupling import iteration as coupling
+def _run_speed(bridge, vehicle, profile, speed_kmh: float, a, options, report, traffic=()):
+    from bridgedyn.coupling.coupled import VehicleEntry, method_runner
 
     kwargs = {"speed": kmh_to_ms(speed_kmh), **a.path_options(), "options": options,
               "progress": report}
-    if a.method == "moving-force":
-        return coupling.run_moving_force(bridge, vehicle, profile, **kwargs)
-    return coupling.run_iterative(bridge, vehicle, profile, **kwargs)
+    if traffic:
+        vehicle = [VehicleEntry(vehicle, a.lane_offset, a.direction),
+                   *(VehicleEntry(t.vehicle.build(), t.lane_offset, t.direction, t.delay_s,
+                                  None if t.speed_kmh is None else kmh_to_ms(t.speed_kmh))
+                     for t in traffic)]
+    return method_runner(a.method)(bridge, vehicle, profile, **kwargs)
 
 
 def _check_geometry(scenario: Scenario, bridge, vehicle) -> None:
     a = scenario.analysis
+    if scenario.traffic and a.method != "coupled":
+        raise InputError("traffic", f"{len(scenario.traffic)} more vehicle(s)",
+                         "several vehicles need analysis.method = 'coupled' (the paper's "
+                         "condensation is for one vehicle)")
     if bridge.deck_length <= vehicle.length:
         raise InputError("bridge", f"deck length {bridge.deck_length:g} m",
                          f"must be longer than the vehicle ({vehicle.length:g} m)")

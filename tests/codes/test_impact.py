@@ -6,6 +6,7 @@ from bridgedyn.codes import (
     aashto_im,
     code_factors,
     en1991_road,
+    factor_table,
     format_factor_table,
     nbr7187_phi,
     nbr7188_cia,
@@ -49,8 +50,12 @@ def test_nbr7187_phi_and_aashto_and_en():
 
 def test_code_table_and_bad_input():
     """One row per span; bad input raises InputError naming the argument."""
-    text = format_factor_table([40.0, 100.0, 125.0])
-    assert text.count("\n") == 4
+    rows = factor_table([100.0, 125.0, 40.0], girders=[[0, 1], [2]])
+    # NBR 7188:2013 5.1.2.1: Liv of a continuous girder is its mean span.
+    assert [r["liv_m"] for r in rows] == [112.5, 112.5, 40.0]
+    assert rows[0]["nbr7188_civ"] == pytest.approx(1 + 1.06 * 20 / (112.5 + 50))
+    text = format_factor_table(rows)
+    assert text.count("\n") == 6
     assert len(code_factors(100.0, mean_span=112.5)) == 7
     with pytest.raises(InputError, match="liv"):
         nbr7188_civ(-1.0)

@@ -106,7 +106,8 @@ def test_bad_traffic_and_method_are_input_errors(beam):
     InputError naming the key."""
     veh = SprungMass(mass=5.75, stiffness=1595.0, damping=0.0)
     same_lane = [VehicleEntry(veh, lane_offset=1.0), VehicleEntry(veh, lane_offset=1.2)]
-    with pytest.raises(InputError, match=r"traffic\[1\]\.delay"):
+    # Entry 1 is the scenario's first [[traffic]] table: traffic[0].delay_s.
+    with pytest.raises(InputError, match=r"traffic\[0\]\.delay_s"):
         run_coupled(beam, same_lane, flat(), speed=20.0, options=OPT)
     with pytest.raises(InputError, match=r"analysis\.lane_offset"):
         run_coupled(beam, library.get("3C"), flat(), speed=20.0, options=OPT, lane_offset=5.0,

@@ -174,6 +174,16 @@ class BridgeModel:
             raise InputError("station", station, f"must lie on the deck, 0..{self.deck_length:g} m")
         return min(max(s, 0.0), self.deck_length)
 
+    def continuous_girders(self) -> tuple[tuple[int, ...], ...]:
+        """Spans (0-based) grouped into continuous girders: an expansion joint starts a new one."""
+        tol = 1e-6 * self.deck_length
+        groups: list[list[int]] = [[]]
+        for k, (start, _) in enumerate(self.spans):
+            if k > 0 and any(abs(start - j) <= tol for j in self.joints):
+                groups.append([])
+            groups[-1].append(k)
+        return tuple(tuple(g) for g in groups)
+
     def span_of(self, station: float) -> int:
         """0-based span holding ``station``; a support station belongs to the span ahead."""
         s = self._check_station(station)

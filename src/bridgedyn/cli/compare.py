@@ -18,6 +18,7 @@ import numpy as np
 import typer
 
 from bridgedyn.cli.app import app
+from bridgedyn.codes import factor_table, format_factor_table
 
 #: The methods compared, the reference last.
 METHODS = ("moving-force", "iterative", "coupled")
@@ -86,41 +87,6 @@ def comparison_rows(runs: dict[float, dict], bridge) -> list[dict]:
     return rows
 
 
-def girders(bridge) -> list[list[int]]:
-    """Spans (0-based) grouped into continuous girders: a joint separates two girders."""
-    joints = sorted(getattr(bridge, "joints", ()) or ())
-    tol = 1e-6 * bridge.deck_length
-    groups: list[list[int]] = [[]]
-    for k, (a, _) in enumerate(bridge.spans):
-        if k > 0 and any(abs(a - j) <= tol for j in joints):
-            groups.append([])
-        groups[-1].append(k)
-    return groups
-
-
-def code_factor_rows(bridge) -> list[dict]:
-    """The codes' impact factors for each span.
-
-    NBR 7188's Liv is the mean span of the continuous girder the span belongs
-    to (girders separated by the deck's expansion joints); NBR 7187's L is the
-    span itself.
-    """
-    from bridgedyn.codes import aashto_im, en1991_road, nbr7187_phi, nbr7188_civ
-
-    lengths = [b - a for a, b in bridge.spans]
-    out = []
-    for group in girders(bridge):
-        liv = float(np.mean([lengths[k] for k in group]))
-        for k in group:
-            L = lengths[k]
-            civ, phi, im, en = nbr7188_civ(liv), nbr7187_phi(L), aashto_im(), en1991_road()
-            out.append({"span": k + 1, "length_m": L, "liv_m": liv,
-                        "nbr7188_civ": civ.value, "nbr7187_phi": phi.value,
-                        "aashto_1_plus_im": im.value, "en1991_2": en.value,
-                        "clauses": [civ.clause, phi.clause, im.clause, en.clause]})
-    return out
-
-
 def _fmt(x, digits: int = 4) -> str:
     if x is None or (isinstance(x, float) and not math.isfinite(x)):
         return "—"
@@ -156,18 +122,7 @@ def markdown(rows: list[dict], codes: list[dict], runs: dict[float, dict], title
             for w in by[m].warnings:
                 lines.append(f"- warning ({m}): {w}")
         lines.append("")
-    lines += ["## Code impact factors (beside the DAFs)", "",
-              "| span | length [m] | Liv [m] | NBR 7188 CIV | NBR 7187 φ | AASHTO 1 + IM | "
-              "EN 1991-2 |",
-              "|---:|---:|---:|---:|---:|---:|---:|"]
-    for c in codes:
-        lines.append(f"| {c['span']} | {c['length_m']:.1f} | {c['liv_m']:.1f} | "
-                     f"{c['nbr7188_civ']:.3f} | "
-                     f"{c['nbr7187_phi']:.3f} | {c['aashto_1_plus_im']:.2f} | "
-                     f"{c['en1991_2']:.2f} (included in LM1) |")
-    if codes:
-        lines += ["", "Clauses: " + "; ".join(codes[0]["clauses"]) + ". CIV with Liv = the "
-                  "mean span of the continuous girder between joints (NBR 7188:2013, 5.1.2.1)."]
+    lines += ["## Code impact factors (beside the DAFs)", "", format_factor_table(codes)]
     return "\n".join(lines) + "\n"
 
 
@@ -240,7 +195,7 @@ def compare(
     profile = sc.road.build_profile(length=hi - lo, x_start=lo, rng=sc.rng("road"))
     runs = run_methods(bridge, vehicle, profile, sc.analysis, sc.analysis.speeds_kmh)
     rows = comparison_rows(runs, bridge)
-    codes = code_factor_rows(bridge)
+    codes = factor_table([b - a for a, b in bridge.spans], bridge.continuous_girders())
     text = markdown(rows, codes, runs, sc.name)
     with AtomicFiles(out) as files:
         files.write_text("comparison.md", text)

@@ -143,7 +143,7 @@ def run(
 
 def _tables(result, reference: bool):
     from bridgedyn.results import tables
-    from bridgedyn.results.summary import deviation_between
+    from bridgedyn.results.summary import code_factors, deviation_between
 
     out = []
     bm, vm = result.bridge_modes, result.vehicle_modes
@@ -153,4 +153,5 @@ def _tables(result, reference: bool):
     if any(len(r.iterations) > 1 for r in result.runs) or reference:
         out.append(tables.table4(result.runs, deviation_between, reference=reference))
     out.append(tables.table5(result.runs, reference=reference))
+    out.append(tables.daf_table(result.runs, code_factors(result.bridge)))
     return out

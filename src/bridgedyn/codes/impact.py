@@ -30,6 +30,8 @@ import math
 from dataclasses import dataclass
 from typing import Literal
 
+import numpy as np
+
 from bridgedyn.errors import InputError
 
 
@@ -184,21 +186,49 @@ def code_factors(span: float, *, mean_span: float | None = None, n_lanes: int = 
             aashto_im("other"), aashto_im("fatigue"), en1991_road())
 
 
-def factor_table(spans: list[float] | tuple[float, ...]) -> list[dict[str, float]]:
-    """CIV, NBR 7187 φ, AASHTO 1 + IM and EN 1991-2 per span length, one row each."""
+def factor_table(span_lengths, girders=None) -> list[dict]:
+    """The codes' impact factors for each span, one row (dict) per span.
+
+    Parameters
+    ----------
+    span_lengths : sequence of float
+        Span lengths [m], in deck order.
+    girders : sequence of sequences of int, optional
+        Spans (0-based) grouped into continuous girders (separated by expansion
+        joints); NBR 7188's Liv is the mean span of the girder a span belongs
+        to (NBR 7188:2013, 5.1.2.1). Default: each span its own girder.
+
+    Returns
+    -------
+    list of dict
+        ``span`` (1-based), ``length_m``, ``liv_m``, ``nbr7188_civ``,
+        ``nbr7187_phi``, ``aashto_1_plus_im``, ``en1991_2`` and ``clauses``.
+    """
+    lengths = [float(L) for L in span_lengths]
+    groups = [[k] for k in range(len(lengths))] if girders is None else girders
     rows = []
-    for L in spans:
-        rows.append({"span_m": float(L), "nbr7188_civ": nbr7188_civ(L).value,
-                     "nbr7187_phi": nbr7187_phi(L).value, "aashto_1_plus_im": aashto_im().value,
-                     "en1991_2": en1991_road().value})
-    return rows
+    for group in groups:
+        liv = float(np.mean([lengths[k] for k in group]))
+        for k in group:
+            civ, phi = nbr7188_civ(liv), nbr7187_phi(lengths[k])
+            im, en = aashto_im(), en1991_road()
+            rows.append({"span": k + 1, "length_m": lengths[k], "liv_m": liv,
+                         "nbr7188_civ": civ.value, "nbr7187_phi": phi.value,
+                         "aashto_1_plus_im": im.value, "en1991_2": en.value,
+                         "clauses": [civ.clause, phi.clause, im.clause, en.clause]})
+    return sorted(rows, key=lambda r: r["span"])
 
 
-def format_factor_table(spans: list[float] | tuple[float, ...]) -> str:
-    """:func:`factor_table` as a Markdown table."""
-    lines = ["| span [m] | NBR 7188 CIV | NBR 7187 φ | AASHTO 1+IM | EN 1991-2 |",
-             "|---:|---:|---:|---:|---:|"]
-    for r in factor_table(spans):
-        lines.append(f"| {r['span_m']:.1f} | {r['nbr7188_civ']:.3f} | {r['nbr7187_phi']:.3f} | "
-                     f"{r['aashto_1_plus_im']:.2f} | {r['en1991_2']:.2f} (included) |")
+def format_factor_table(rows: list[dict]) -> str:
+    """The rows of :func:`factor_table` as a Markdown table with the clauses below it."""
+    lines = ["| span | length [m] | Liv [m] | NBR 7188 CIV | NBR 7187 φ | AASHTO 1 + IM | "
+             "EN 1991-2 |",
+             "|---:|---:|---:|---:|---:|---:|---:|"]
+    for c in rows:
+        lines.append(f"| {c['span']} | {c['length_m']:.1f} | {c['liv_m']:.1f} | "
+                     f"{c['nbr7188_civ']:.3f} | {c['nbr7187_phi']:.3f} | "
+                     f"{c['aashto_1_plus_im']:.2f} | {c['en1991_2']:.2f} (included in LM1) |")
+    if rows:
+        lines += ["", "Clauses: " + "; ".join(rows[0]["clauses"]) + ". CIV with Liv = the "
+                  "mean span of the continuous girder between joints (NBR 7188:2013, 5.1.2.1)."]
     return "\n".join(lines)

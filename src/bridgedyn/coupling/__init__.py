@@ -2,10 +2,23 @@
 
 The only place where vehicle and bridge meet. :func:`run_iterative` runs the
 paper's method at one speed; :func:`run_moving_force` its first (rigid-deck)
-iteration; :func:`run_crawl` the quasi-static reference of the DAFs. No file
-is written here. Units: m, s, kN, kN·m, t, rad.
+iteration; :func:`run_coupled` the fully coupled vehicle-bridge solver (one or
+several vehicles); :func:`run_crawl` the quasi-static reference of the DAFs;
+:func:`method_runner` picks one of the three by name. No file is written here. Units: m, s, kN, kN·m, t, rad.
 """
 
+from bridgedyn.coupling.contact import DeckContact, WheelKinematics, build_traffic
+from bridgedyn.coupling.coupled import (
+    METHOD_NAMES,
+    CoupledHistory,
+    DirectBridge,
+    ModalBridge,
+    VehicleBlock,
+    VehicleEntry,
+    integrate_coupled,
+    method_runner,
+    run_coupled,
+)
 from bridgedyn.coupling.crawl import CrawlResult, run_crawl
 from bridgedyn.coupling.deck_operators import DeckOperators, StepOperator
 from bridgedyn.coupling.deviation import deviation_percent, force_spectrum, srss_deviation
@@ -28,7 +41,19 @@ from bridgedyn.coupling.time_step import (
 
 __all__ = [
     "LOAD_MODES",
+    "METHOD_NAMES",
+    "CoupledHistory",
     "CrawlResult",
+    "DeckContact",
+    "DirectBridge",
+    "ModalBridge",
+    "VehicleBlock",
+    "VehicleEntry",
+    "WheelKinematics",
+    "build_traffic",
+    "integrate_coupled",
+    "method_runner",
+    "run_coupled",
     "DeckOperators",
     "IterationOptions",
     "IterationRecord",

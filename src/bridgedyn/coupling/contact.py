@@ -238,7 +238,11 @@ class Traffic:
 
 
 def _key(single: bool, k: int, name: str) -> str:
-    return f"analysis.{name}" if single else f"traffic[{k}].{name}"
+    """Scenario key of entry k's field: entry 0 is the scenario's own vehicle, whose path
+    is in ``[analysis]``; entry k >= 1 is the scenario's ``traffic[k - 1]``."""
+    if single or k == 0:
+        return f"analysis.{name}"
+    return f"traffic[{k - 1}].{'delay_s' if name == 'delay' else name}"
 
 
 def build_traffic(entries: tuple[VehicleEntry, ...], *, dt: float, deck_length: float,
@@ -250,8 +254,9 @@ def build_traffic(entries: tuple[VehicleEntry, ...], *, dt: float, deck_length: 
     ------
     InputError
         A wheel outside the deck width (``traffic[k].lane_offset``, or
-        ``analysis.lane_offset`` for a single vehicle), two vehicles overlapping
-        in the same lane at any time (``traffic[k].delay``), a negative delay.
+        ``analysis.lane_offset`` for the first vehicle), two vehicles overlapping
+        in the same lane at any time (``traffic[k].delay_s``), a negative delay;
+        ``traffic[k]`` is entry k + 1 (entry 0 is the scenario's own vehicle).
     """
     from bridgedyn.coupling.path import VehiclePath
 
@@ -310,7 +315,7 @@ def _check_overlap(entries, paths, cms: np.ndarray, single: bool) -> None:
             lo_k, hi_k = cms[k] + ek.min() - margin, cms[k] + ek.max() + margin
             hit = np.flatnonzero((lo_j < hi_k) & (lo_k < hi_j))
             if hit.size:
-                raise InputError(f"traffic[{k}].delay", entries[k].delay,
+                raise InputError(_key(False, k, "delay"), entries[k].delay,
                                  f"vehicle {k} overlaps vehicle {j} in the same lane at "
                                  f"t = {hit[0] * pj.dt:.3g} s; increase the delay or change "
                                  "the lane")

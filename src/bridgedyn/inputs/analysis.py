@@ -41,9 +41,11 @@ class AnalysisInput(Frozen):
     ----------
     speeds_kmh : list of float
         Vehicle speeds [km/h], each in (0, 400]; one run per speed.
-    method : {"iterative", "moving-force"}
-        The paper's iterative method (Fig. 9) or its first iteration only
-        (rigid-deck contact forces as a moving load).
+    method : {"iterative", "moving-force", "coupled"}
+        The paper's iterative method (Fig. 9), its first iteration only
+        (rigid-deck contact forces as a moving load), or the fully coupled
+        vehicle-bridge solver (vehicle and bridge integrated together, each
+        tyre on the deck at its own position; the reference for the other two).
     integrator : {"newmark", "modal"}
         Direct Newmark on the full model, or modal superposition over
         ``n_modes`` modes with a static correction for the others.
@@ -59,7 +61,7 @@ class AnalysisInput(Frozen):
     max_iterations : int
         Largest number of iterations, the rigid-deck one included.
     relaxation : float
-        Under-relaxation of the equivalent irregularity, in (0, 1]; 1 = none.
+        Under-relaxation of the contact forces between iterations, in (0, 1]; 1 = none.
     irregularity_from : {"centre", "wheels"}
         Eq. 9 from the deck motion at the centre of mass (the paper) or under
         each wheel.
@@ -89,7 +91,7 @@ class AnalysisInput(Frozen):
     """
 
     speeds_kmh: list[SpeedKmh] = Field(default_factory=lambda: [40.0, 60.0, 80.0], min_length=1)
-    method: Literal["iterative", "moving-force"] = "iterative"
+    method: Literal["iterative", "moving-force", "coupled"] = "iterative"
     integrator: Literal["newmark", "modal"] = "newmark"
     load_mode: Literal["node", "consistent", "wheels"] = "node"
     dt: float | None = Field(None, gt=0.0, le=1.0, allow_inf_nan=False)

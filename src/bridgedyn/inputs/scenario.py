@@ -24,6 +24,7 @@ from bridgedyn.inputs.analysis import AnalysisInput
 from bridgedyn.inputs.base import Frozen, read_toml, validate
 from bridgedyn.inputs.bridge import BridgeInput
 from bridgedyn.inputs.road import RoadInput
+from bridgedyn.inputs.traffic import TrafficInput
 from bridgedyn.inputs.vehicle import VehicleInput
 
 #: Purposes of the random streams spawned from the scenario seed, in spawn order.
@@ -44,6 +45,9 @@ class Scenario(Frozen):
         Seed of all randomness (>= 0), see :meth:`rng`.
     vehicle, road, bridge, analysis
         The input tables; ``bridge`` may be left out for a vehicle-only scenario.
+    traffic : list of TrafficInput
+        More vehicles on the deck at once (``[[traffic]]`` tables); they need
+        ``analysis.method = "coupled"``.
     """
 
     name: str = Field(min_length=1, max_length=200)
@@ -53,6 +57,7 @@ class Scenario(Frozen):
     road: RoadInput
     bridge: BridgeInput | None = None
     analysis: AnalysisInput = Field(default_factory=AnalysisInput)
+    traffic: list[TrafficInput] = Field(default_factory=list, max_length=50)
 
     _source_text: str | None = PrivateAttr(default=None)
 

@@ -10,6 +10,8 @@ Schema (every key always present; NaN and missing values are ``null``)::
       "warnings": [str],            # all runs' warnings, prefixed by the speed
       "bridge_modes": [{"mode", "frequency_hz", "type"}],
       "vehicle_modes": [{"mode", "frequency_hz", "label"}],
+      "code_factors": [{"span", "length_m", "liv_m", "nbr7188_civ", "nbr7187_phi",
+                        "aashto_1_plus_im", "en1991_2", "clauses"}],
       "runs": [{
         "speed_kmh", "speed_m_per_s", "dt_s", "method", "converged",
         "n_iterations", "warnings": [str],
@@ -142,5 +144,15 @@ def summary(result) -> dict[str, Any]:
         "warnings": all_warnings(result),
         "bridge_modes": bridge_modes,
         "vehicle_modes": vehicle_modes,
+        "code_factors": code_factors(result.bridge),
         "runs": [_run(r) for r in result.runs],
     }
+
+
+def code_factors(bridge) -> list[dict[str, Any]]:
+    """The design codes' impact factors of each span (printed beside the DAFs)."""
+    from bridgedyn.codes import factor_table
+
+    if bridge is None:
+        return []
+    return factor_table([b - a for a, b in bridge.spans], bridge.continuous_girders())

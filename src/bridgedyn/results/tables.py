@@ -228,3 +228,28 @@ def table5(runs, *, reference: bool = True) -> ComparisonTable:
         note += (f" Paper: {PAPER_SOURCE}, Table 5 (curved spans 1-4, "
                  f"iterations 1 and {PAPER_LAST_ITERATION}).")
     return ComparisonTable("Table 5: span maxima", tuple(cols), tuple(rows), note)
+
+
+def daf_table(runs, code_rows) -> ComparisonTable:
+    """Dynamic amplification factors per speed and span beside the design codes' factors.
+
+    ``code_rows`` are the rows of :func:`bridgedyn.codes.factor_table`.
+    """
+    codes = {c["span"]: c for c in code_rows}
+    rows = []
+    for run in runs:
+        for k in range(len(run.daf_displacement)):
+            c = codes.get(k + 1)
+            row = [f"{run.speed_kmh:g}", str(k + 1), _f(run.daf_displacement[k], 3),
+                   _f(run.daf_moment[k], 3)]
+            row += [_f(c[key], 3) if c else _DASH
+                    for key in ("nbr7188_civ", "nbr7187_phi", "aashto_1_plus_im")]
+            rows.append(tuple(row))
+    cols = ("Speed [km/h]", "Span", "DAF u", "DAF M+", "NBR 7188 CIV", "NBR 7187 φ",
+            "AASHTO 1+IM")
+    note = ("DAF = span maximum of the last iteration over the maximum of a quasi-static "
+            "crawl of the same vehicle on the same path. Codes: "
+            + ("; ".join(code_rows[0]["clauses"][:3]) if code_rows else "none")
+            + "; EN 1991-2 includes the dynamic amplification in its load models.")
+    return ComparisonTable("Dynamic amplification factors and code impact factors", cols,
+                           tuple(rows), note)
