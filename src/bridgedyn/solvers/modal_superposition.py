@@ -53,7 +53,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from bridgedyn.errors import InputError
-from bridgedyn.solvers.newmark import Load, Matrix, TimeHistory
+from bridgedyn.solvers.newmark import Load, Matrix, TimeHistory, load_getter
 
 
 def _modal_damping(damping, omega: np.ndarray) -> np.ndarray:
@@ -273,14 +273,8 @@ class ModalSuperposition:
                            a=self.phi[dofs] @ Qdd, dofs=dofs)
 
     def _run_stepwise(self, force, n_steps, q0, qd0, dofs, observer) -> TimeHistory:
-        if callable(force):
-            n_t = n_steps
-            get = lambda i: np.asarray(force(i), dtype=float)  # noqa: E731
-        else:
-            n_t = force.shape[1]
-            Fc = sp.csc_matrix(force) if sp.issparse(force) else np.asarray(force, dtype=float)
-            get = (lambda i: Fc[:, [i]].toarray().ravel()) if sp.issparse(Fc) \
-                else (lambda i: Fc[:, i])
+        get = load_getter(force, self.n)
+        n_t = n_steps if callable(force) else force.shape[1]
         if n_t is None or n_t < 1:
             raise InputError("n_steps", n_t, "the number of time points must be >= 1")
         m = self.omega.size

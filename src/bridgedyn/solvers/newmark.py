@@ -193,7 +193,7 @@ class Newmark:
         -------
         TimeHistory
         """
-        load = _load_getter(force, self.n)
+        load = load_getter(force, self.n)
         n_t = n_steps if callable(force) else force.shape[1]
         if n_t is None or n_t < 1:
             raise InputError("n_steps", n_t, "the number of time points must be >= 1")
@@ -216,7 +216,8 @@ class Newmark:
         return TimeHistory(t=np.arange(n_t) * self.dt, u=U, v=V, a=A, dofs=dofs)
 
 
-def _load_getter(force: Load, n: int) -> Callable[[int], np.ndarray]:
+def load_getter(force: Load, n: int) -> Callable[[int], np.ndarray]:
+    """A function of the step index giving the (n,) load vector of ``force`` [kN]."""
     if callable(force):
         return lambda i: np.asarray(force(i), dtype=float)
     if force.shape[0] != n:
