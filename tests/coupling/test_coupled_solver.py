@@ -9,13 +9,8 @@ import numpy as np
 import pytest
 
 from bridgedyn.coupling.contact import DeckContact, VehicleEntry
-from bridgedyn.coupling.coupled import (
-    DirectBridge,
-    VehicleBlock,
-    integrate_coupled,
-    method_runner,
-    run_coupled,
-)
+from bridgedyn.coupling.coupled import method_runner, run_coupled
+from bridgedyn.coupling.coupled_step import DirectBridge, VehicleBlock, integrate_coupled
 from bridgedyn.coupling.iteration import IterationOptions
 from bridgedyn.errors import InputError
 from bridgedyn.road.profile import RoadProfile

@@ -41,11 +41,11 @@ __all__ = [
 ]
 
 # Bridge builder (alignment, sections, materials, the deck-level model).
-from bridgedyn.bridge.alignment import Alignment, Segment  # noqa: E402
-from bridgedyn.bridge.builder import build_bridge  # noqa: E402
-from bridgedyn.bridge.material import Material, concrete, nbr6118_moduli  # noqa: E402
-from bridgedyn.bridge.model import BridgeModel, DeckPoint, SupportInfo  # noqa: E402
-from bridgedyn.bridge.section import Section, SpanSections, circle, haunch, rectangle  # noqa: E402
+from bridgedyn.bridge.alignment import Alignment, Segment
+from bridgedyn.bridge.builder import build_bridge
+from bridgedyn.bridge.material import Material, concrete, nbr6118_moduli
+from bridgedyn.bridge.model import BridgeModel, DeckPoint, SupportInfo
+from bridgedyn.bridge.section import Section, SpanSections, circle, haunch, rectangle
 
 __all__ += [
     "Alignment",

@@ -43,7 +43,7 @@ def fail(message: str) -> typer.Exit:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Run the command line; return the process exit status (0 ok, 1 untrusted result, 2 bad input)."""
+    """Run the command line; return the exit status (0 ok, 1 untrusted result, 2 bad input)."""
     _load_commands()
     args = sys.argv[1:] if argv is None else list(argv)
     try:

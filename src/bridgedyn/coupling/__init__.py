@@ -4,20 +4,18 @@ The only place where vehicle and bridge meet. :func:`run_iterative` runs the
 paper's method at one speed; :func:`run_moving_force` its first (rigid-deck)
 iteration; :func:`run_coupled` the fully coupled vehicle-bridge solver (one or
 several vehicles); :func:`run_crawl` the quasi-static reference of the DAFs;
-:func:`method_runner` picks one of the three by name. No file is written here. Units: m, s, kN, kN·m, t, rad.
+:func:`method_runner` picks one of the three by name. No file is written here.
+Units: m, s, kN, kN·m, t, rad.
 """
 
 from bridgedyn.coupling.contact import DeckContact, WheelKinematics, build_traffic
-from bridgedyn.coupling.coupled import (
-    METHOD_NAMES,
+from bridgedyn.coupling.coupled import METHOD_NAMES, VehicleEntry, method_runner, run_coupled
+from bridgedyn.coupling.coupled_step import (
     CoupledHistory,
     DirectBridge,
     ModalBridge,
     VehicleBlock,
-    VehicleEntry,
     integrate_coupled,
-    method_runner,
-    run_coupled,
 )
 from bridgedyn.coupling.crawl import CrawlResult, run_crawl
 from bridgedyn.coupling.deck_operators import DeckOperators, StepOperator
@@ -45,22 +43,19 @@ __all__ = [
     "CoupledHistory",
     "CrawlResult",
     "DeckContact",
-    "DirectBridge",
-    "ModalBridge",
-    "VehicleBlock",
-    "VehicleEntry",
-    "WheelKinematics",
-    "build_traffic",
-    "integrate_coupled",
-    "method_runner",
-    "run_coupled",
     "DeckOperators",
+    "DirectBridge",
     "IterationOptions",
     "IterationRecord",
+    "ModalBridge",
     "SpeedRun",
     "StationHistories",
     "StepOperator",
+    "VehicleBlock",
+    "VehicleEntry",
     "VehiclePath",
+    "WheelKinematics",
+    "build_traffic",
     "centrifugal_mass",
     "check_time_step",
     "choose_time_step",
@@ -68,7 +63,10 @@ __all__ = [
     "deck_load_history",
     "deviation_percent",
     "force_spectrum",
+    "integrate_coupled",
+    "method_runner",
     "profile_wavelength_min",
+    "run_coupled",
     "run_crawl",
     "run_iterative",
     "run_moving_force",

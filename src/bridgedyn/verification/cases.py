@@ -36,7 +36,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from bridgedyn.coupling.contact import DeckContact, WheelKinematics
-from bridgedyn.coupling.coupled import DirectBridge, ModalBridge, VehicleBlock, integrate_coupled
+from bridgedyn.coupling.coupled_step import (
+    DirectBridge,
+    ModalBridge,
+    VehicleBlock,
+    integrate_coupled,
+)
 from bridgedyn.units import G
 from bridgedyn.verification.modal_vbi import ModalBeam, sprung_vehicle_on_beam
 

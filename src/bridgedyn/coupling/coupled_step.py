@@ -1,0 +1,474 @@
+r"""The coupled vehicle-bridge step: one Newmark step for all DOFs at once.
+
+Vehicle and bridge DOFs are integrated together with Newmark's rule (average
+acceleration by default). Each tyre acts at its own wheel's station and lateral
+offset through the contact operator ``g_i(t)`` of :mod:`bridgedyn.coupling.contact`,
+so the coupling changes with time. With ``y = [u; x]`` (bridge, vehicles), the
+tyre compression (dynamic part, from static equilibrium on a flat road)
+
+.. math:: \delta_i = w_i + r_i - z_i,\qquad w_i = g_i^T u,\quad z_i = x_{d(i)},
+
+and the contact force (compression positive, kN)
+:math:`F_i = P_i + k_i \delta_i + c_i \dot\delta_i` with
+:math:`\dot\delta_i = g_i^T\dot u + \dot g_i^T u + \dot r_i - \dot z_i` — the
+convective term :math:`\dot g_i^T u = v\,\partial w/\partial s` is included
+(``convective=True``) — the equations of motion are
+
+.. math::
+    M_b \ddot u + C_b \dot u + K_b u = -G F,\qquad
+    M_v \ddot x + C_v^0 \dot x + K_v^0 x = D^T (F - P),
+
+with ``K_v^0, C_v^0`` the vehicle matrices without the tyres. At each step the
+effective matrix is ``P0 + B R^T``: ``P0 = blockdiag(A, V0)`` is constant
+(``A = c0 M_b + c3 C_b + K_b`` is factorised ONCE; ``V0`` is the small vehicle
+block) and ``B R^T`` has rank n_wheels (``B = [G; -D^T]``,
+``R = B (K_t + c3 C_t) + [\dot G; 0] C_t``). The step is solved by the
+Sherman-Morrison-Woodbury formula with an n_wheels × n_wheels system; the
+columns ``A^{-1} e_j`` of the deck DOFs are computed once, when a wheel first
+reaches them, and cached (least recently used first out).
+
+The bridge is either the full model (:class:`DirectBridge`: ``M, C, K``) or its
+retained modes (:class:`ModalBridge`: the modal equations, diagonal, no static
+correction — the truncated modes are left out of the coupled response). The
+speed run that uses this step is :func:`bridgedyn.coupling.coupled.run_coupled`.
+
+Units: kN, m, s, t throughout.
+
+References
+----------
+Yang, Y. B., Yau, J. D. (1997). Vehicle-bridge interaction element for dynamic
+analysis. J. Struct. Eng. 123(11), 1512-1518.
+Newmark, N. M. (1959). J. Eng. Mech. Div. ASCE 85(3), 67-94.
+"""
+
+from __future__ import annotations
+
+from collections import OrderedDict
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as sla
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from bridgedyn.coupling.contact import DeckContact
+from bridgedyn.errors import InputError
+
+
+class DirectBridge:
+    """The full bridge model for the coupled step: ``A = c0 M + c3 C + K`` factorised once.
+
+    Parameters
+    ----------
+    M, C, K : sparse (n_free, n_free)
+        Mass [t], damping [kN·s/m] (None = undamped), stiffness [kN/m].
+    cache_mb : float
+        Memory for cached columns of ``A^{-1}`` [MB].
+    """
+
+    def __init__(self, M, C, K, *, cache_mb: float = 256.0) -> None:
+        self.M = sp.csr_matrix(M)
+        self.K = sp.csr_matrix(K)
+        self.C = sp.csr_matrix(M.shape) if C is None else sp.csr_matrix(C)
+        self.n = self.M.shape[0]
+        self._cap = max(64, int(cache_mb * 2**20 / (8 * self.n)))
+        self._lu = None
+        self._Z = np.empty((self.n, 0))
+        self._slot: OrderedDict[int, int] = OrderedDict()   # DOF -> column of _Z, LRU order
+        self.n_solves = 0
+
+    def factorise(self, c0: float, c3: float) -> None:
+        """Factorise the effective matrix for the Newmark coefficients c0, c3 (once)."""
+        self._lu = spla.splu(sp.csc_matrix(c0 * self.M + c3 * self.C + self.K))
+        self._slot.clear()
+
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        """``A^{-1} b``."""
+        self.n_solves += 1
+        return self._lu.solve(b)
+
+    def _columns(self, rows: np.ndarray) -> np.ndarray:
+        """Slots in ``_Z`` holding ``A^{-1} e_r`` for each row (solved once, cached)."""
+        slot = self._slot
+        missing = [r for r in rows.tolist() if r not in slot]
+        if missing:
+            need = len(slot) + len(missing)
+            if need > self._Z.shape[1]:
+                if need > self._cap:
+                    # forget the least recently used columns (the wheels have moved on)
+                    keep = set(rows.tolist())
+                    while len(slot) + len(missing) > max(self._cap, len(keep)):
+                        r, _ = next(iter(slot.items()))
+                        if r in keep:
+                            slot.move_to_end(r)
+                            continue
+                        slot.popitem(last=False)
+                    self._compact()
+                grow = min(max(need, 2 * self._Z.shape[1], 64), max(self._cap, need))
+                Z = np.empty((self.n, grow))
+                Z[:, :self._Z.shape[1]] = self._Z
+                self._Z = Z
+            E = np.zeros((self.n, len(missing)))
+            E[missing, np.arange(len(missing))] = 1.0
+            self.n_solves += 1
+            base = len(slot)
+            self._Z[:, base:base + len(missing)] = self._lu.solve(E)
+            for j, r in enumerate(missing):
+                slot[r] = base + j
+        for r in rows.tolist():
+            slot.move_to_end(r)
+        return np.fromiter((slot[r] for r in rows.tolist()), dtype=int, count=rows.size)
+
+    def _compact(self) -> None:
+        """Pack the kept columns at the front of ``_Z``."""
+        old = np.array(list(self._slot.values()), dtype=int)
+        self._Z[:, :old.size] = self._Z[:, old]
+        for j, r in enumerate(list(self._slot)):
+            self._slot[r] = j
+
+    def solve_block(self, rows: np.ndarray, block: np.ndarray) -> np.ndarray:
+        """``A^{-1} G`` for ``G`` given as ``(rows, block)`` (distinct rows), shape (n, n_w)."""
+        if rows.size == 0:
+            return np.zeros((self.n, block.shape[1]))
+        slots = self._columns(rows)          # may reallocate _Z
+        return self._Z[:, slots] @ block
+
+    def reduce(self, rows: np.ndarray, block: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The contact operator in this representation's coordinates (free DOFs: unchanged)."""
+        return rows, block
+
+    def initial_solve(self, b: np.ndarray) -> np.ndarray:
+        """``M^{-1} b`` (initial acceleration); zero right-hand side needs no factor."""
+        if not np.any(b):
+            return np.zeros_like(b)
+        return spla.spsolve(sp.csc_matrix(self.M), b)
+
+    def outputs(self, O) -> sp.csr_matrix:
+        """Output operator on this representation's coordinates."""
+        return sp.csr_matrix(O)
+
+
+class ModalBridge:
+    """The bridge's retained modes: ``u = Φ q``, diagonal modal equations.
+
+    Parameters
+    ----------
+    phi : ndarray, shape (n_free, n_modes)
+        Mass-normalised mode shapes.
+    omega : ndarray, shape (n_modes,)
+        Circular frequencies [rad/s].
+    zeta : ndarray, shape (n_modes,), optional
+        Modal damping ratios; or give ``rayleigh = (a0, a1)``
+        (``ζ_n = a0 / (2ω_n) + a1 ω_n / 2``, exact for ``C = a0 M + a1 K``).
+    """
+
+    def __init__(self, phi, omega, *, zeta=None, rayleigh: tuple[float, float] | None = None):
+        self.phi = np.asarray(phi, dtype=float)
+        om = np.asarray(omega, dtype=float)
+        if rayleigh is not None:
+            a0, a1 = rayleigh
+            c = a0 + a1 * om**2
+        else:
+            z = np.zeros_like(om) if zeta is None else np.broadcast_to(zeta, om.shape)
+            c = 2.0 * z * om
+        self.n = om.size
+        self.M = sp.identity(self.n, format="csr")
+        self.C = sp.diags(c, format="csr")
+        self.K = sp.diags(om**2, format="csr")
+        self._diag = None
+        self.n_solves = 0
+
+    def factorise(self, c0: float, c3: float) -> None:
+        """Diagonal effective matrix for the Newmark coefficients."""
+        self._diag = c0 + c3 * self.C.diagonal() + self.K.diagonal()
+
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        """``A^{-1} b`` (diagonal)."""
+        return b / self._diag
+
+    def solve_block(self, rows: np.ndarray, block: np.ndarray) -> np.ndarray:
+        """``A^{-1} G`` (modal coordinates: ``rows`` are all the modes)."""
+        out = np.zeros((self.n, block.shape[1]))
+        out[rows] = block / self._diag[rows, None]
+        return out
+
+    def reduce(self, rows: np.ndarray, block: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Project the contact operator on the modes: ``Φ^T G``."""
+        return np.arange(self.n), self.phi[rows].T @ block
+
+    def initial_solve(self, b: np.ndarray) -> np.ndarray:
+        """``M^{-1} b`` = b (mass-normalised modes)."""
+        return np.array(b, dtype=float)
+
+    def outputs(self, O) -> np.ndarray:
+        """Output operator on the modal coordinates, ``O Φ``."""
+        return np.asarray(O @ self.phi)
+
+
+@dataclass(frozen=True)
+class VehicleBlock:
+    """All vehicles of a run stacked block-diagonally (DOFs vehicle after vehicle).
+
+    Attributes
+    ----------
+    M, C, K : ndarray, shape (n_v, n_v)
+        With the tyres to a fixed ground (``vehicle.matrices()``).
+    D : ndarray, shape (n_wheels, n_v)
+        Selects the DOF each tyre acts on.
+    k_t, c_t, P : ndarray, shape (n_wheels,)
+        Tyre stiffness [kN/m], damping [kN·s/m], static wheel load [kN].
+    offsets : tuple of int
+        First DOF of each vehicle; the wheels follow the same order.
+    """
+
+    M: np.ndarray
+    C: np.ndarray
+    K: np.ndarray
+    D: np.ndarray
+    k_t: np.ndarray
+    c_t: np.ndarray
+    P: np.ndarray
+    offsets: tuple[int, ...]
+
+    @classmethod
+    def of(cls, vehicles: Sequence) -> VehicleBlock:
+        """Stack ``RoadVehicle`` models (any model of :mod:`bridgedyn.vehicle`)."""
+        mats = [v.matrices() for v in vehicles]
+        M = sla.block_diag(*[m[0] for m in mats])
+        C = sla.block_diag(*[m[1] for m in mats])
+        K = sla.block_diag(*[m[2] for m in mats])
+        offsets = np.cumsum([0] + [v.n_dof for v in vehicles])
+        dofs = np.concatenate([np.asarray(v.wheel_dof) + o for v, o in zip(vehicles, offsets,
+                                                                             strict=False)])
+        D = np.zeros((dofs.size, M.shape[0]))
+        D[np.arange(dofs.size), dofs] = 1.0
+        cat = lambda name: np.concatenate([np.asarray(getattr(v, name), float) for v in vehicles])  # noqa: E731
+        P = np.concatenate([np.asarray(v.static_wheel_loads(), float) for v in vehicles])
+        return cls(M, C, K, D, cat("tyre_stiffness"), cat("tyre_damping"), P,
+                   tuple(int(o) for o in offsets[:-1]))
+
+
+@dataclass(frozen=True)
+class CoupledHistory:
+    """Raw result of a coupled integration (rows = outputs/DOFs/wheels, columns = time).
+
+    Attributes
+    ----------
+    t : ndarray (n_t,)
+        Time [s].
+    outputs : ndarray (n_hist, n_t)
+        ``(O @ u)[history_rows]`` at each step.
+    vehicle : ndarray (n_v, n_t)
+        Vehicle DOFs from static equilibrium [m, rad].
+    contact_forces : ndarray (n_wheels, n_t)
+        Total tyre forces (static + dynamic), compression positive [kN].
+    deck_under_wheels : ndarray (n_wheels, n_t)
+        Deck vertical displacement under each wheel [m] (0 off the deck).
+    energy, work : ndarray (n_t,) or None
+        Total mechanical energy (kinetic + strain + gravity, from the start
+        state) and the accumulated work of the road input ``∫ F·(ṙ + ġᵀu) dt``
+        [kN·m], when requested.
+    n_solves : int
+        Number of solves with the factorised bridge matrix (cost indicator).
+    maximum, minimum : ndarray (n_out,)
+        Envelopes over time of every output ``O @ u``.
+    """
+
+    t: np.ndarray
+    outputs: np.ndarray
+    vehicle: np.ndarray
+    contact_forces: np.ndarray
+    deck_under_wheels: np.ndarray
+    energy: np.ndarray | None
+    work: np.ndarray | None
+    n_solves: int
+    maximum: np.ndarray
+    minimum: np.ndarray
+
+
+def _coefficients(dt: float, beta: float, gamma: float) -> tuple[float, ...]:
+    b, g, h = beta, gamma, dt
+    # Displacement form of Newmark's rule (Chopra, Dynamics of Structures, table 5.4.2).
+    return (1.0 / (b * h * h), 1.0 / (b * h), 1.0 / (2.0 * b) - 1.0,
+            g / (b * h), g / b - 1.0, h * (g / (2.0 * b) - 1.0))
+
+
+def integrate_coupled(
+    bridge: DirectBridge | ModalBridge,
+    vehicles: VehicleBlock,
+    contact: DeckContact,
+    *,
+    output_operator=None,
+    history_rows: np.ndarray | None = None,
+    beta: float = 0.25,
+    gamma: float = 0.5,
+    convective: bool = True,
+    energy: bool = False,
+    external: Callable[[int], np.ndarray] | None = None,
+    observer: Callable[[int, np.ndarray], None] | None = None,
+) -> CoupledHistory:
+    """Integrate the coupled vehicle-bridge equations from rest (static equilibrium).
+
+    Parameters
+    ----------
+    bridge : DirectBridge or ModalBridge
+    vehicles : VehicleBlock
+    contact : DeckContact
+        Wheel kinematics, road under the wheels and the contact operators.
+    output_operator : sparse or ndarray (n_out, n_free), optional
+        Bridge quantities ``O @ u`` evaluated at each step: their envelopes
+        (max, min over time) are kept; none by default.
+    history_rows : ndarray of int, optional
+        Rows of ``output_operator`` whose whole histories are kept (default all).
+    beta, gamma : float
+        Newmark parameters (average acceleration by default).
+    convective : bool
+        Include ``v ∂w/∂s`` in the tyre-damper velocity.
+    energy : bool
+        Also return the energy and the work of the road input (for checks).
+    external : callable(i) -> (n_free,), optional
+        Extra bridge load at step i [kN] not coupled to the vehicles (e.g. the
+        centrifugal force), in free DOFs.
+    observer : callable(i, u), optional
+        Called with the bridge coordinates at each step.
+
+    Returns
+    -------
+    CoupledHistory
+    """
+    kin = contact.kin
+    dt, n_t, n_w = kin.dt, kin.t.size, kin.n_wheels
+    if n_w != vehicles.P.size:
+        raise InputError("vehicles", n_w, f"the kinematics has {n_w} wheels, the vehicles "
+                         f"{vehicles.P.size}")
+    if not dt > 0.0:
+        raise InputError("dt", dt, "must be > 0")
+    c = _coefficients(dt, beta, gamma)
+    c0, c1, c2, c3, c4, c5 = c
+    bridge.factorise(c0, c3)
+    vb = vehicles
+    D, kt, ct, P = vb.D, vb.k_t, vb.c_t, vb.P
+    Kv0 = vb.K - D.T @ (kt[:, None] * D)
+    Cv0 = vb.C - D.T @ (ct[:, None] * D)
+    V0 = c0 * vb.M + c3 * Cv0 + Kv0
+    V0_inv = np.linalg.inv(V0)               # small and constant
+    Yv = -V0_inv @ D.T                       # V0^{-1} (-D^T)
+    H = kt + c3 * ct
+    O = None if output_operator is None else bridge.outputs(output_operator)
+    n_out = 0 if O is None else O.shape[0]
+    nb, nv = bridge.n, vb.M.shape[0]
+    cv = ct if convective else np.zeros_like(ct)
+
+    def geometry(i):
+        rows, block = bridge.reduce(*contact.operator(i))
+        if convective:
+            rr, rb = bridge.reduce(*contact.rate(i))
+        else:
+            rr, rb = np.zeros(0, int), np.zeros((0, n_w))
+        return rows, block, rr, rb
+
+    def contact_force(geo, i, u, x, ud, xd):
+        rows, block, rr, rb = geo
+        w = block.T @ u[rows]
+        delta = w + kin.road[:, i] - D @ x
+        ddot = block.T @ ud[rows] + rb.T @ u[rr] + kin.road_rate[:, i] - D @ xd
+        return P + kt * delta + ct * ddot, w, delta
+
+    def bridge_load(i, rows, block, f):
+        out = np.zeros(nb)
+        out[rows] -= block @ f
+        if external is not None:
+            out += _reduce_load(bridge, external(i))
+        return out
+
+    # start: static equilibrium (bridge at rest; vehicle at rest on its static tyre loads)
+    u, ud = np.zeros(nb), np.zeros(nb)
+    x, xd = np.zeros(nv), np.zeros(nv)
+    geo = geometry(0)
+    F, w, delta = contact_force(geo, 0, u, x, ud, xd)
+    udd = bridge.initial_solve(bridge_load(0, geo[0], geo[1], F))
+    xdd = sla.lu_solve(sla.lu_factor(vb.M), D.T @ (F - P))
+    keep = np.arange(n_out) if history_rows is None else np.asarray(history_rows, dtype=int)
+    out = np.empty((keep.size, n_t))
+    o_max, o_min = np.full(n_out, -np.inf), np.full(n_out, np.inf)
+    X = np.empty((nv, n_t))
+    Fh = np.empty((n_w, n_t))
+    Wh = np.empty((n_w, n_t))
+    E = np.zeros(n_t) if energy else None
+    Wk = np.zeros(n_t) if energy else None
+
+    def record(i, u, x, F, w, delta, ud, xd):
+        if n_out:
+            y = O @ u
+            out[:, i] = y[keep]
+            np.maximum(o_max, y, out=o_max)
+            np.minimum(o_min, y, out=o_min)
+        X[:, i], Fh[:, i], Wh[:, i] = x, F, w
+        if energy:
+            E[i] = _energy(bridge, vb, Kv0, u, ud, x, xd, delta, kin.road[:, i], w)
+        if observer is not None:
+            observer(i, u)
+
+    record(0, u, x, F, w, delta, ud, xd)
+    for i in range(1, n_t):
+        geo_new = geometry(i)
+        rows, block, rr, rb = geo_new
+        r, rdot = kin.road[:, i], kin.road_rate[:, i]
+        # known parts of ÿ = c0 y − ā and ẏ = c3 y − v̄ at the new step
+        ab, av = c0 * u + c1 * ud + c2 * udd, c0 * x + c1 * xd + c2 * xdd
+        vbb, vbv = c3 * u + c4 * ud + c5 * udd, c3 * x + c4 * xd + c5 * xdd
+        BTv = block.T @ vbb[rows] - D @ vbv
+        g_known = kt * r + ct * (rdot - BTv)
+        rhs_b = bridge.M @ ab + bridge.C @ vbb
+        rhs_b[rows] -= block @ (P + g_known)
+        if external is not None:
+            rhs_b += _reduce_load(bridge, external(i))
+        rhs_v = vb.M @ av + Cv0 @ vbv + D.T @ g_known
+        zb = bridge.solve(rhs_b)
+        zv = V0_inv @ rhs_v
+        Yb = bridge.solve_block(rows, block)
+        # R^T y = H (G^T y_b - D y_v) + c_t (Ġ^T y_b)
+        RtZ = H * (block.T @ zb[rows] - D @ zv)
+        S = np.diag(np.ones(n_w)) + H[:, None] * (block.T @ Yb[rows] - D @ Yv)
+        if rr.size:
+            RtZ += cv * (rb.T @ zb[rr])
+            S += cv[:, None] * (rb.T @ Yb[rr])
+        coef = np.linalg.solve(S, RtZ)
+        u1 = zb - Yb @ coef
+        x1 = zv - Yv @ coef
+        udd1 = c0 * (u1 - u) - c1 * ud - c2 * udd
+        xdd1 = c0 * (x1 - x) - c1 * xd - c2 * xdd
+        ud1 = ud + dt * ((1.0 - gamma) * udd + gamma * udd1)
+        xd1 = xd + dt * ((1.0 - gamma) * xdd + gamma * xdd1)
+        F1, w1, delta1 = contact_force(geo_new, i, u1, x1, ud1, xd1)
+        if energy:
+            # trapezoidal work of the contact forces on the road input and on the
+            # moving contact point: F·(Δr + Δgᵀ u_mid)
+            um = 0.5 * (u + u1)
+            dmove = block.T @ um[rows] - geo[1].T @ um[geo[0]]
+            Wk[i] = Wk[i - 1] + 0.5 * (F + F1) @ (r - kin.road[:, i - 1] + dmove)
+        u, ud, udd, x, xd, xdd = u1, ud1, udd1, x1, xd1, xdd1
+        F, w, delta, geo = F1, w1, delta1, geo_new
+        record(i, u, x, F, w, delta, ud, xd)
+    return CoupledHistory(t=kin.t, outputs=out, vehicle=X, contact_forces=Fh,
+                          deck_under_wheels=Wh, energy=E, work=Wk, n_solves=bridge.n_solves,
+                          maximum=o_max, minimum=o_min)
+
+
+def _reduce_load(bridge, f_free: np.ndarray) -> np.ndarray:
+    if isinstance(bridge, ModalBridge):
+        return bridge.phi.T @ f_free
+    return np.asarray(f_free, dtype=float)
+
+
+def _energy(bridge, vb: VehicleBlock, Kv0, u, ud, x, xd, delta, r, w) -> float:
+    """Kinetic + strain + gravity energy from the static state [kN·m].
+
+    With displacements from static equilibrium the weight and the tyre preload
+    give the linear term ``P·(w + r)`` (the wheel loads' potential on the deck
+    and the road), see docs/verification.md.
+    """
+    kin_e = 0.5 * (ud @ (bridge.M @ ud) + xd @ (vb.M @ xd))
+    strain = 0.5 * (u @ (bridge.K @ u) + x @ (Kv0 @ x) + (vb.k_t * delta) @ delta)
+    return float(kin_e + strain + vb.P @ (w + r))
