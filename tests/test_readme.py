@@ -20,5 +20,6 @@ def test_readme_opens_with_install_and_run_then_the_test_command():
 
 def test_ci_runs_exactly_the_readme_test_command():
     blocks = _shell_blocks((ROOT / "README.md").read_text(encoding="utf-8"))
-    ci_lines = [ln.strip() for ln in (ROOT / ".ci" / "run").read_text(encoding="utf-8").splitlines()]
+    ci_text = (ROOT / ".ci" / "run").read_text(encoding="utf-8")
+    ci_lines = [ln.strip() for ln in ci_text.splitlines()]
     assert blocks[1] in ci_lines

@@ -46,7 +46,8 @@ def test_modes_from_a_scenario_vehicle_table(tmp_path, capsys):
     """With a vehicle-only scenario (no [bridge]), only the vehicle's modes are printed."""
     scenario = tmp_path / "quarter.toml"
     scenario.write_text(
-        'name = "quarter"\nseed = 1\n[vehicle]\nkind = "quarter-car"\nname = "test car"\nsprung_mass = 4.5\n'
+        'name = "quarter"\nseed = 1\n'
+        '[vehicle]\nkind = "quarter-car"\nname = "test car"\nsprung_mass = 4.5\n'
         "unsprung_mass = 0.5\nsuspension_stiffness = 600.0\nsuspension_damping = 20.0\n"
         "tyre_stiffness = 2000.0\ntyre_damping = 1.0\n\n[road]\npsd = \"smooth\"\n",
         encoding="utf-8")
@@ -76,7 +77,8 @@ def test_bad_scenario_vehicle_is_one_error_line_with_the_key_path(tmp_path, caps
     """A negative suspension stiffness in the scenario: exit 2, the key path in one line."""
     scenario = tmp_path / "bad.toml"
     scenario.write_text(
-        'name = "bad"\nseed = 1\n[road]\npsd = "smooth"\n[vehicle]\nkind = "rigid-body"\nbody_mass = 10.0\nroll_inertia = 5.0\n'
+        'name = "bad"\nseed = 1\n[road]\npsd = "smooth"\n'
+        '[vehicle]\nkind = "rigid-body"\nbody_mass = 10.0\nroll_inertia = 5.0\n'
         "pitch_inertia = 20.0\ncm_height = 1.5\n"
         "[[vehicle.axles]]\nposition = 1.0\nhalf_track = 1.0\nunsprung_mass = 0.5\n"
         "suspension_stiffness = 300.0\nsuspension_damping = 1.0\ntyre_stiffness = 1000.0\n"

@@ -29,7 +29,7 @@ def test_free_vibration_second_order_convergence():
     k, m = 4.0 * np.pi**2, 1.0  # 1 Hz
     errs = []
     for dt in (0.02, 0.01, 0.005):
-        n = int(round(2.0 / dt)) + 1
+        n = round(2.0 / dt) + 1
         res = Newmark([[m]], None, [[k]], dt).run(np.zeros((1, n)), u0=np.array([1.0]))
         exact = np.cos(2 * np.pi * res.t)
         errs.append(np.max(np.abs(res.u[0] - exact)))
