@@ -52,3 +52,26 @@ def test_wheels_and_condensed_consistent_agree_in_the_static_case():
         assert np.allclose(mw, mc, rtol=1e-9, atol=1e-9 * np.abs(mc).max())
     # Where the wheels straddle midspan the wheel loads give the smaller peak.
     assert w.span_max_positive_moment[0] < c.span_max_positive_moment[0]
+
+
+def test_crawl_carries_the_centrifugal_force_of_the_run():
+    """On a curved span the DAF's quasi-static reference carries the run's centrifugal force
+    (a static load at that speed). On a light 30 m span of R = 60 m crossed at 20 m/s on a
+    flat road, Fc = 23.4 t x 20² / 60 = 156 kN nearly triples the static deflection: a
+    crawl without it would report a DAF of ~2.9 (measured 2.90), with it the DAF is the
+    dynamic part alone (measured 1.035: the sudden entry of Fc excites the 4.9 Hz mode).
+    Bounds: DAF within 5 % of 1; the ratio to the still crawl above 2."""
+    from coupling_beams import beam, flat_road
+
+    from bridgedyn.coupling import IterationOptions, run_crawl, run_moving_force
+    from bridgedyn.vehicle import library
+
+    truck = library.get("3C")
+    b = beam(30.0, radius=60.0, element=1.0, inertia=200.0, mass=1.0, centroid_height=1.0)
+    opt = IterationOptions(dt=2e-3, n_modes=12, load_mode="consistent")
+    run = run_moving_force(b, truck, flat_road(x1=60.0), speed=20.0, lane_offset=1.0,
+                           options=opt)
+    still = run_crawl(b, truck, lane_offset=1.0, load_mode="consistent")
+    dynamic = run.iterations[0].span_max_displacement[0]
+    assert run.daf_displacement[0] == pytest.approx(1.0, abs=0.05)
+    assert dynamic / still.span_max_displacement[0] > 2.0

@@ -148,3 +148,18 @@ def test_reverse_travel_mirrors_forward_travel():
                                                            rel=1e-6)
     assert rv.crawl_span_max_positive_moment[0] == pytest.approx(
         fw.crawl_span_max_positive_moment[0], rel=1e-6)
+
+
+def test_smooth_road_iteration_has_a_finite_deviation_and_converges():
+    """On a flat road the rigid-deck F_z is constant: eq. 10's ratio would be 1e30 %
+    (audit, docs/conventions.md). With the denominator floored at 1 % of the static
+    load (coupling.deviation) the deviation is finite, and the deck-motion part of the
+    contact forces converges on this flexible span within a few iterations."""
+    from coupling_beams import flat_road
+
+    b = beam(20.0, element=2.0, inertia=0.5)
+    opt = dataclasses.replace(BASE, max_iterations=6)
+    run = run_iterative(b, TRUCK, flat_road(), speed=15.0, lane_offset=1.0, options=opt)
+    devs = [it.deviation_percent for it in run.iterations[1:]]
+    assert all(abs(d) < 1e3 for d in devs)
+    assert run.converged and len(run.iterations) <= 6

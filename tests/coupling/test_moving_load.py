@@ -97,3 +97,20 @@ def test_bad_mode_and_shape():
         deck_load_history(b, path, np.zeros((6, path.n_t)), "everywhere")
     with pytest.raises(InputError, match="forces"):
         deck_load_history(b, path, np.zeros((5, path.n_t)), "node")
+
+
+def test_centrifugal_sprung_mass_of_every_vehicle_model():
+    """'sprung' is the body's mass for every model (audit: a quarter car of 10 t sprung
+    on 1 t unsprung gave 11 t); 'total' adds the unsprung masses."""
+    from bridgedyn.coupling import centrifugal_mass
+    from bridgedyn.vehicle import library
+    from bridgedyn.vehicle.reduced import QuarterCar, SprungMass
+
+    qc = QuarterCar(sprung_mass=10.0, unsprung_mass=1.0, suspension_stiffness=500.0,
+                    suspension_damping=5.0, tyre_stiffness=2000.0, tyre_damping=1.0)
+    assert centrifugal_mass(qc, "sprung") == 10.0
+    assert centrifugal_mass(qc, "total") == 11.0
+    assert centrifugal_mass(SprungMass(mass=5.0, stiffness=100.0, damping=0.0), "sprung") == 5.0
+    truck = library.get("3C")
+    assert centrifugal_mass(truck, "sprung") == 20.6  # Table 1, m_v
+    assert centrifugal_mass(truck, "total") == pytest.approx(20.6 + 2 * (0.32 + 2 * 0.53))

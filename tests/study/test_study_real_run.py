@@ -49,20 +49,6 @@ def test_decimated_histories_are_true_samples_including_both_ends():
     np.testing.assert_array_equal(h["history_moment"][1], 20 * run.t[::10])
 
 
-def _end_to_end_available():
-    try:
-        import bridgedyn.coupling.iteration  # noqa: F401
-        import bridgedyn.run  # noqa: F401
-    except ImportError:
-        return False
-    return True
-
-
-needs_run = pytest.mark.skipif(not _end_to_end_available(),
-                               reason="the end-to-end run (issue 4) is not available")
-
-
-@needs_run
 def test_run_one_on_straight_beam_is_repeatable_and_seed_dependent():
     """The same (scenario, speed, seed) gives the same numbers; another seed another road."""
     from bridgedyn.study import plan_study, run_alone
@@ -79,7 +65,6 @@ def test_run_one_on_straight_beam_is_repeatable_and_seed_dependent():
     assert a["daf_moment"].shape == (1,) and 0.8 < a["daf_moment"][0] < 2.0
 
 
-@needs_run
 def test_study_of_straight_beam_on_two_workers_equals_runs_alone(tmp_path):
     """The default run function on a local two-process cluster, stored runs == runs alone."""
     from bridgedyn.study import plan_study, read_run, run_alone, run_study
@@ -98,7 +83,6 @@ def test_study_of_straight_beam_on_two_workers_equals_runs_alone(tmp_path):
 
 
 @pytest.mark.slow
-@needs_run
 def test_paper_bridge_speed_study_one_command(tmp_path, capsys):
     """Issue 6 done-when: the paper's bridge, 20-100 km/h x 20 roads, one command, then the
     DAF-speed figure with bands. 180 runs of the iterative method (modal superposition)."""

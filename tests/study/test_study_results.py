@@ -56,8 +56,14 @@ def test_consolidated_dataset_has_one_row_per_run_and_nan_for_failed(tmp_path):
     assert "road.iri_m_per_km" in ds.coords
 
 
-def test_statistics_match_numpy_on_the_ok_runs(tmp_path):
-    _, ds = _fill(tmp_path)
+@pytest.fixture(scope="module")
+def filled(tmp_path_factory):
+    """120 runs (3 speeds x 40), run 3 failed; shared by the read-only tests below."""
+    return _fill(tmp_path_factory.mktemp("filled"))[1]
+
+
+def test_statistics_match_numpy_on_the_ok_runs(filled):
+    ds = filled
     ok = ds.where(ds["status"] == "ok", drop=True)
     x = ok["daf_moment"].values[:, 1]
     s = next(s for s in span_statistics(ds) if s.response == "daf_moment" and s.span == 2)
@@ -66,12 +72,12 @@ def test_statistics_match_numpy_on_the_ok_runs(tmp_path):
                                [x.mean(), x.std(ddof=1), np.quantile(x, 0.95)], rtol=1e-12)
 
 
-def test_daf_against_speed_recovers_the_trend(tmp_path):
+def test_daf_against_speed_recovers_the_trend(filled):
     """Mean DAF per speed = 1 + v/1000 + 0.01 mean(IRI of those runs) + noise.
 
     The noise has std 0.001, so its mean over ~40 runs is within 4 * 0.001 / sqrt(39).
     """
-    _, ds = _fill(tmp_path)
+    ds = filled
     ok = ds.where(ds["status"] == "ok", drop=True)
     t = daf_against_speed(ds, "daf_moment")
     for v in t["speed_kmh"].values:
@@ -82,9 +88,9 @@ def test_daf_against_speed_recovers_the_trend(tmp_path):
     assert t["n"].sel(span=1).values.tolist() == [39, 40, 40]
 
 
-def test_sensitivity_ranks_speed_and_roughness(tmp_path):
+def test_sensitivity_ranks_speed_and_roughness(filled):
     """DAF rises with speed and IRI: both Spearman correlations are clearly positive."""
-    _, ds = _fill(tmp_path)
+    ds = filled
     rho = sensitivity(ds, "daf_moment")
     assert set(rho) == {"analysis.speeds_kmh", "road.iri_m_per_km"}
     # Speed spreads the excess by 0.08, IRI by 0.04: speed ranks higher.

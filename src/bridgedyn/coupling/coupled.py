@@ -137,10 +137,9 @@ def run_coupled(bridge, vehicles, profile, *, speed: float, lane_offset: float =
     options : IterationOptions, optional
         Used fields: ``integrator`` ("newmark" or "modal": the retained
         ``n_modes``, no static correction), ``n_modes``, ``beta``/``gamma``
-        (``alpha`` must be 0), ``dt``, ``load_mode`` ("node" = the deck node
-        nearest each wheel, otherwise the element's shape functions),
-        ``start_from``, ``history_stations``, ``centrifugal_mass``,
-        ``points_per_period``.
+        (``alpha`` must be 0), ``dt``, ``start_from``, ``history_stations``,
+        ``centrifugal_mass``, ``points_per_period``. ``load_mode`` does not
+        apply: every tyre acts on the element under it by its shape functions.
     progress : callable, optional
         Called as ``progress(1, None)`` when done.
     convective : bool
@@ -193,7 +192,10 @@ def run_coupled(bridge, vehicles, profile, *, speed: float, lane_offset: float =
     r, rd = _road(profile, traffic, approach)
     kin = WheelKinematics(t=traffic.t, station=traffic.station, lateral=traffic.lateral,
                           on_deck=traffic.on_deck, road=r, road_rate=rd)
-    contact = DeckContact(bridge, kin, "node" if opt.load_mode == "node" else "consistent")
+    # Each tyre on the element under it by its shape functions, whatever load_mode says:
+    # the paper's node lumping is a device of the uncoupled method, and the DAF's crawl
+    # ("wheels") must see the same load distribution.
+    contact = DeckContact(bridge, kin, "consistent")
     hist = opt.history_stations if opt.history_stations is not None \
         else tuple(0.5 * (a + b) for a, b in bridge.spans)
     outputs = cache.outputs(tuple(hist))
@@ -247,7 +249,9 @@ def run_coupled(bridge, vehicles, profile, *, speed: float, lane_offset: float =
         span_max_positive_moment=env[1], span_min_moment=env[2], span_max_torsion=env[3])
     crawl = run_crawl(bridge, first, lane_offset=entries[0].lane_offset,
                       direction=entries[0].direction, entry_station=entry_station,
-                      load_mode="wheels", history_stations=hist)
+                      load_mode="wheels", history_stations=hist,
+                      speed=speed if entries[0].speed is None else entries[0].speed,
+                      centrifugal=opt.centrifugal_mass)
     with np.errstate(divide="ignore", invalid="ignore"):
         daf_d = np.where(crawl.span_max_displacement > 0,
                          env[0] / crawl.span_max_displacement, np.nan)
@@ -265,7 +269,7 @@ def run_coupled(bridge, vehicles, profile, *, speed: float, lane_offset: float =
         crawl_span_max_positive_moment=crawl.span_max_positive_moment,
         daf_displacement=daf_d, daf_moment=daf_m, method="coupled",
         lane_offset=float(entries[0].lane_offset),
-        load_mode="node" if opt.load_mode == "node" else "wheels", integrator=opt.integrator)
+        load_mode="wheels", integrator=opt.integrator)
 
 
 #: The analysis methods by their scenario name (``analysis.method``).

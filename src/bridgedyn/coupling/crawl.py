@@ -1,8 +1,11 @@
 """The quasi-static crawl of the vehicle, the reference of the dynamic amplification factors.
 
-The same vehicle on the same lane and path, static wheel loads only, no
-centrifugal force (a crawling speed), is placed at positions spaced at most
-a quarter of the shortest deck element and solved statically,
+The same vehicle on the same lane and path, static wheel loads and the
+centrifugal force of the dynamic run's speed (a static load at that speed, so
+that the DAF measures the dynamic amplification alone: without it the curved
+bridge's DAFs at 80 km/h grew by 0.4-1.4 % and torsion by 9-14 %), is placed
+at positions spaced at most a quarter of the shortest deck element and solved
+statically,
 ``K u = f(position)``, with one sparse factorisation of K for all positions
 (cached per bridge). The DAF of a span is the dynamic maximum over the crawl
 maximum (the same quantity, the same span):
@@ -55,7 +58,8 @@ class CrawlResult:
 
 def run_crawl(bridge, vehicle, *, lane_offset: float = 0.0, direction: str = "forward",
               entry_station: float | None = None, load_mode: str = "node",
-              history_stations=None, spacing: float | None = None) -> CrawlResult:
+              history_stations=None, spacing: float | None = None, speed: float = 0.0,
+              centrifugal: str = "total") -> CrawlResult:
     """Quasi-static crawl of ``vehicle`` over ``bridge`` (module docstring).
 
     Parameters
@@ -71,6 +75,11 @@ def run_crawl(bridge, vehicle, *, lane_offset: float = 0.0, direction: str = "fo
     spacing : float, optional
         Distance between positions [m]; default a quarter of the shortest
         deck element (node-mode loads at every node are then reached).
+    speed : float
+        Speed of the dynamic run [m/s] whose centrifugal force the crawl carries
+        (0: none).
+    centrifugal : {"total", "sprung", "none"}
+        Mass of that centrifugal force, as in the dynamic run.
     """
     cache = bridge_cache(bridge)
     if history_stations is None:
@@ -79,25 +88,29 @@ def run_crawl(bridge, vehicle, *, lane_offset: float = 0.0, direction: str = "fo
     shape = np.concatenate([vehicle.static_wheel_loads(), vehicle.wheel_x, vehicle.wheel_y,
                             [vehicle.cm_height]])
     key = (float(lane_offset), direction, entry_station, load_mode,
-           tuple(float(s) for s in history_stations), spacing, shape.tobytes())
+           tuple(float(s) for s in history_stations), spacing, shape.tobytes(),
+           float(speed), centrifugal)
     if key in cache.crawl:
         return cache.crawl[key]
     if spacing is None:
         st = bridge.deck_element_stations
         spacing = float(np.min(st[:, 1] - st[:, 0])) / 4.0
-    path = VehiclePath(speed=spacing, dt=1.0, deck_length=bridge.deck_length,
+    # Positions `spacing` apart; the path's speed is the run's, for the centrifugal force.
+    v = float(speed) if speed > 0.0 else spacing
+    path = VehiclePath(speed=v, dt=spacing / v, deck_length=bridge.deck_length,
                        wheel_x=vehicle.wheel_x, wheel_y=vehicle.wheel_y,
                        lane_offset=lane_offset, direction=direction,
                        entry_station=entry_station, approach_length=0.0)
     ops = cache.operators
     outputs = cache.outputs(tuple(history_stations))
     P = np.repeat(vehicle.static_wheel_loads()[:, None], path.n_t, axis=1)
+    fc_mass = centrifugal if speed > 0.0 else "none"
     if load_mode == "wheels":
         g = wheel_deck_forces(vehicle, P, path, ops.geometry(path.wheel_stations),
-                              centrifugal="none")
+                              centrifugal=fc_mass)
     else:
         g = condensed_deck_forces(vehicle, P, path, ops.geometry(path.cm_station),
-                                  centrifugal="none")
+                                  centrifugal=fc_mass)
     F = deck_load_history(bridge, path, g, load_mode, operators=ops).tocsc()
     O = outputs.operator
     Y = np.empty((O.shape[0], path.n_t))

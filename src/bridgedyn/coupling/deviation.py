@@ -13,6 +13,13 @@ weight) is removed first, so that the measure compares the interaction
 forces (the paper's Figs. 13-15 show no 0 Hz line), and only the band
 ``f_min <= f <= f_max`` counts (default: all frequencies above 0 Hz up to
 Nyquist). The sign tells whether the forces grew (+) or shrank (-).
+
+On a smooth road the rigid-deck F_z is constant, its spectrum round-off, and
+the ratio meaningless (a deviation of 1e30 %). The denominator is therefore
+not allowed below :data:`FLOOR_FRACTION` of the mean |F_z| (the static load):
+where the interaction forces are that small, the deviation measures the change
+of their SRSS against 1 % of the static load instead: (A_i - A_{i-1}) / max(A_{i-1},
+floor), which is the paper's A_i / A_{i-1} - 1 whenever A_{i-1} exceeds the floor.
 """
 
 from __future__ import annotations
@@ -20,6 +27,9 @@ from __future__ import annotations
 import numpy as np
 
 from bridgedyn.errors import InputError
+
+#: Smallest SRSS denominator of eq. 10, as a fraction of the mean |F_z| (see the module notes).
+FLOOR_FRACTION = 0.01
 
 
 def force_spectrum(force: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
@@ -50,12 +60,19 @@ def force_spectrum(force: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray
     return np.fft.rfftfreq(n, dt), spec
 
 
+def deviation_floor(force: np.ndarray) -> float:
+    """The smallest eq. 10 denominator for a F_z history [kN]: 1 % of its mean magnitude."""
+    return FLOOR_FRACTION * abs(float(np.mean(force)))
+
+
 def srss_deviation(amplitude: np.ndarray, previous: np.ndarray, frequency_hz: np.ndarray,
-                   *, f_min: float = 0.0, f_max: float | None = None) -> float:
+                   *, f_min: float = 0.0, f_max: float | None = None,
+                   floor: float = 0.0) -> float:
     """Eq. 10: SRSS of ``amplitude`` over SRSS of ``previous``, minus 1, in percent.
 
     Both spectra must be on the same frequency grid; only ``f_min < f <= f_max``
-    (``f > 0`` by default) is used.
+    (``f > 0`` by default) is used. ``floor`` [kN] is the smallest denominator
+    (:func:`deviation_floor`; 0 = the paper's plain ratio).
     """
     a = np.asarray(amplitude, dtype=float)
     b = np.asarray(previous, dtype=float)
@@ -64,10 +81,12 @@ def srss_deviation(amplitude: np.ndarray, previous: np.ndarray, frequency_hz: np
         raise InputError("spectra", (a.shape, b.shape, fr.shape),
                          "amplitudes and frequencies must share one grid")
     band = (fr > f_min) & (fr <= (np.inf if f_max is None else f_max))
-    den = np.sqrt(np.sum(b[band] ** 2))
+    srss_a, srss_b = float(np.sqrt(np.sum(a[band] ** 2))), float(np.sqrt(np.sum(b[band] ** 2)))
+    den = max(srss_b, floor)
     if not den > 0.0:
         raise InputError("previous", float(den), "the previous spectrum is zero in the band")
-    return float((np.sqrt(np.sum(a[band] ** 2)) / den - 1.0) * 100.0)
+    # (a - b) / b is the paper's a / b - 1; the floor only bounds the denominator.
+    return (srss_a - srss_b) / den * 100.0
 
 
 def deviation_percent(force: np.ndarray, previous_force: np.ndarray, dt: float, *,
@@ -75,4 +94,5 @@ def deviation_percent(force: np.ndarray, previous_force: np.ndarray, dt: float, 
     """Eq. 10 between two F_z histories of the same length [%]."""
     fr, a = force_spectrum(force, dt)
     _, b = force_spectrum(previous_force, dt)
-    return srss_deviation(a, b, fr, f_min=f_min, f_max=f_max)
+    return srss_deviation(a, b, fr, f_min=f_min, f_max=f_max,
+                          floor=deviation_floor(previous_force))

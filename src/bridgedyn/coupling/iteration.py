@@ -45,7 +45,7 @@ import numpy as np
 
 from bridgedyn.coupling.bridge_run import BridgeSolver
 from bridgedyn.coupling.crawl import run_crawl
-from bridgedyn.coupling.deviation import force_spectrum, srss_deviation
+from bridgedyn.coupling.deviation import deviation_floor, force_spectrum, srss_deviation
 from bridgedyn.coupling.moving_load import (
     LOAD_MODES,
     condensed_deck_forces,
@@ -278,11 +278,13 @@ def run_iterative(bridge, vehicle, profile, *, speed: float, lane_offset: float 
             maximum, minimum = maximum + sw_out, minimum + sw_out
             history = history + sw_out[outputs.history_rows][:, None]
         env = outputs.envelopes(maximum, minimum, len(bridge.spans))
-        fr, amp = force_spectrum(deck_forces[2, on] if on.sum() > 1 else deck_forces[2], dt)
+        fz = deck_forces[2, on] if on.sum() > 1 else deck_forces[2]
+        fr, amp = force_spectrum(fz, dt)
         dev = None
         if records:
             dev = srss_deviation(amp, records[-1].spectrum_amplitude, fr,
-                                 f_min=opt.band_hz[0], f_max=opt.band_hz[1])
+                                 f_min=opt.band_hz[0], f_max=opt.band_hz[1],
+                                 floor=deviation_floor(fz))
         records.append(IterationRecord(
             index=j, deviation_percent=dev, road_under_wheels=road_j, contact_forces=forces,
             condensed=condense_to_centre(vehicle, forces), deck_forces=deck_forces,
@@ -309,7 +311,7 @@ def run_iterative(bridge, vehicle, profile, *, speed: float, lane_offset: float 
         run_warnings += [f"iteration {r.index}: {w}" for w in r.bridge_warnings]
     crawl = run_crawl(bridge, vehicle, lane_offset=lane_offset, direction=direction,
                       entry_station=entry_station, load_mode=opt.load_mode,
-                      history_stations=hist)
+                      history_stations=hist, speed=speed, centrifugal=opt.centrifugal_mass)
     last = records[-1]
     with np.errstate(divide="ignore", invalid="ignore"):
         daf_d = np.where(crawl.span_max_displacement > 0,

@@ -68,7 +68,9 @@ def centrifugal_mass(vehicle, which: Literal["total", "sprung", "none"] = "total
     if which == "total":
         return float(vehicle.total_mass)
     if which == "sprung":
-        return float(getattr(vehicle, "body_mass", vehicle.total_mass))
+        # Every vehicle model puts the body's bounce first (RoadVehicle.body_motion), so
+        # the sprung mass is M[0, 0]: body_mass, sprung_mass or the 1-DOF mass alike.
+        return float(vehicle.matrices()[0][0, 0])
     raise InputError("centrifugal_mass", which, "'total', 'sprung' or 'none'")
 
 

@@ -53,13 +53,14 @@ def deviation_between(run, a: int, b: int) -> float:
     recorded (returned as is, so the two always agree); otherwise eq. 10 over
     all frequencies above 0 Hz of the stored spectra.
     """
-    from bridgedyn.coupling.deviation import srss_deviation
+    from bridgedyn.coupling.deviation import deviation_floor, srss_deviation
 
     its = run.iterations
     if b == a + 1 and its[b - 1].deviation_percent is not None:
         return float(its[b - 1].deviation_percent)
     new, old = its[b - 1], its[a - 1]
-    return srss_deviation(new.spectrum_amplitude, old.spectrum_amplitude, old.spectrum_frequency_hz)
+    return srss_deviation(new.spectrum_amplitude, old.spectrum_amplitude, old.spectrum_frequency_hz,
+                          floor=deviation_floor(old.deck_forces[2]))
 
 
 def _spectrum_peak(it) -> float | None:
