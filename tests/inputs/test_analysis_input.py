@@ -62,11 +62,21 @@ def test_to_options_carries_every_iteration_setting():
     a = AnalysisInput(tolerance_percent=0.5, max_iterations=4, relaxation=0.7,
                       irregularity_from="wheels", load_mode="consistent", integrator="modal",
                       n_modes=12, dt=0.002, start_from="self-weight", history_stations=[5.0],
-                      newmark={"alpha": -0.05})
+                      centrifugal_mass="sprung")
     o = a.to_options()
     assert (o.tolerance_percent, o.max_iterations, o.relaxation) == (0.5, 4, 0.7)
     assert (o.irregularity_from, o.load_mode, o.integrator) == ("wheels", "consistent", "modal")
     assert (o.n_modes, o.dt, o.start_from, o.history_stations) == (12, 0.002, "self-weight", (5.0,))
-    assert (o.beta, o.gamma, o.alpha) == (None, None, -0.05)
+    assert (o.beta, o.gamma, o.alpha, o.centrifugal_mass) == (None, None, 0.0, "sprung")
+    hht = AnalysisInput(newmark={"alpha": -0.05}).to_options()
+    assert (hht.integrator, hht.alpha) == ("newmark", -0.05)
     assert a.path_options() == {"lane_offset": 3.15, "direction": "forward", "entry_station": None,
                                 "approach_length": 0.0, "approach": "smooth"}
+
+
+def test_hht_alpha_with_the_modal_integrator_is_an_error_naming_newmark():
+    """The modal integrator has no HHT parameter: alpha != 0 there is refused, not ignored."""
+    with pytest.raises(InputError) as err:
+        validate(AnalysisInput, {"integrator": "modal", "newmark": {"alpha": -0.1}}, "analysis")
+    assert err.value.field == "analysis.newmark"
+    assert "alpha" in str(err.value)

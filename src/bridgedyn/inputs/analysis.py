@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from typing import Annotated, Any, Literal
 
-from pydantic import Field, field_validator
+from pydantic import Field, ValidationInfo, field_validator
 
 from bridgedyn.inputs.base import Frozen
 
@@ -88,6 +88,10 @@ class AnalysisInput(Frozen):
         Initial state of the bridge. Both give the same response to the moving
         vehicle (the model is linear); "self-weight" adds the static deflection
         under the bridge's own weight to the stored histories.
+    centrifugal_mass : {"total", "sprung"}
+        Mass of the centrifugal force m v²/R: the whole vehicle (default: the
+        deck carries the centripetal force of the axles too) or the sprung body
+        only (the paper's literal reading, section 2.1).
     """
 
     speeds_kmh: list[SpeedKmh] = Field(default_factory=lambda: [40.0, 60.0, 80.0], min_length=1)
@@ -108,6 +112,16 @@ class AnalysisInput(Frozen):
     n_modes: int = Field(30, ge=1, le=2000)
     newmark: NewmarkInput = Field(default_factory=NewmarkInput)
     start_from: Literal["rest", "self-weight"] = "rest"
+    centrifugal_mass: Literal["total", "sprung"] = "total"
+
+    @field_validator("newmark")
+    @classmethod
+    def _hht_needs_newmark(cls, nm: NewmarkInput, info: ValidationInfo) -> NewmarkInput:
+        if info.data.get("integrator") == "modal" and nm.alpha != 0.0:
+            msg = ("alpha (HHT) applies to the direct integrator only; the modal integrator "
+                   "solves each mode exactly: set alpha = 0 or integrator = 'newmark'")
+            raise ValueError(msg)
+        return nm
 
     @field_validator("speeds_kmh")
     @classmethod
@@ -146,6 +160,7 @@ class AnalysisInput(Frozen):
             "alpha": nm.alpha,
             "dt": self.dt,
             "start_from": self.start_from,
+            "centrifugal_mass": self.centrifugal_mass,
             "history_stations": (None if self.history_stations is None
                                  else tuple(self.history_stations)),
         }
