@@ -11,6 +11,7 @@ from typing import Annotated, Any
 import numpy as np
 import typer
 
+from bridgedyn.atomic import save_figure
 from bridgedyn.bridge.analysis import EFFECTIVE_MASS_AXES
 from bridgedyn.bridge.model import BridgeModel
 from bridgedyn.cli.app import app
@@ -129,14 +130,14 @@ def plot_model(
     ax.set_title(f"{Path(scenario).stem}: plan ({len(bridge.spans)} spans, "
                  f"{bridge.deck_length:g} m)")
     written = [out / "model-plan.png"]
-    fig.savefig(written[0], dpi=110)
+    save_figure(fig, written[0], dpi=110)
     plt.close(fig)
     if n_modes:
         modes = bridge.modes(n_modes)
         for k in range(n_modes):
             fig = _mode_figure(plt, bridge, modes, k)
             written.append(out / f"mode-{k + 1:02d}.png")
-            fig.savefig(written[-1], dpi=110)
+            save_figure(fig, written[-1], dpi=110)
             plt.close(fig)
     for p in written:
         typer.echo(str(p))

@@ -9,6 +9,7 @@ from typing import Annotated
 import numpy as np
 import typer
 
+from bridgedyn.atomic import save_figure
 from bridgedyn.cli.app import app
 from bridgedyn.errors import InputError
 from bridgedyn.inputs.base import validate
@@ -46,7 +47,7 @@ def _plot(profile: RoadProfile, psd: RoadPSD | None, band: tuple[float, float], 
     ax2.set_xlabel("spatial frequency n [cycle/m]")
     ax2.set_ylabel("one-sided PSD G(n) [m³]")
     ax2.legend(loc="lower left", fontsize=8)
-    fig.savefig(path, dpi=120)
+    save_figure(fig, path, dpi=120)
     plt.close(fig)
 
 

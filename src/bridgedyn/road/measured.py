@@ -7,14 +7,13 @@ line allowed before the data; lines starting with ``#`` and blank lines are skip
 
 from __future__ import annotations
 
-import os
 import re
-import tempfile
 from pathlib import Path
 
 import numpy as np
 import scipy.signal as sig
 
+from bridgedyn.atomic import atomic_path
 from bridgedyn.errors import InputError
 from bridgedyn.road.profile import RoadProfile
 
@@ -94,15 +93,9 @@ def write_profile_csv(profile: RoadProfile, path: str | Path) -> Path:
         z = z[:1]
     header = "station_m,elevation_m" + ("".join(f",elevation_track{t}_m" for t in range(1, len(z))))
     data = np.column_stack([profile.x, *z])
-    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=p.parent or ".")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(f"# {profile.source}\n" if profile.source else "")
-            np.savetxt(fh, data, delimiter=",", fmt="%.10g", header=header, comments="")
-        os.replace(tmp, p)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    with atomic_path(p) as tmp, open(tmp, "w", encoding="utf-8") as fh:
+        fh.write(f"# {profile.source}\n" if profile.source else "")
+        np.savetxt(fh, data, delimiter=",", fmt="%.10g", header=header, comments="")
     return p
 
 

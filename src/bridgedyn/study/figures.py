@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from bridgedyn.atomic import save_figure
 from bridgedyn.study.stats import daf_against_speed, sensitivity, trusted
 
 _LABELS = {
@@ -111,6 +112,6 @@ def plot_sensitivity(ds: xr.Dataset, path: str | Path, response: str = "daf_mome
 def _save(fig, path: str | Path, plt) -> Path:
     p = Path(path)
     p.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(p, dpi=120)
+    save_figure(fig, p, dpi=120)
     plt.close(fig)
     return p

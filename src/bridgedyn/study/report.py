@@ -15,12 +15,14 @@ writes into ``out_dir/report/``:
 from __future__ import annotations
 
 import csv
+import io
 from collections import Counter
 from pathlib import Path
 
 import numpy as np
 import xarray as xr
 
+from bridgedyn.atomic import write_text
 from bridgedyn.study import figures
 from bridgedyn.study.stats import (
     PERCENTILES,
@@ -64,9 +66,9 @@ def _daf_speed_rows(ds: xr.Dataset) -> list[list[str]]:
 
 
 def _write_csv(rows: list[list[str]], path: Path) -> Path:
-    with path.open("w", newline="", encoding="utf-8") as f:
-        csv.writer(f).writerows(rows)
-    return path
+    buf = io.StringIO(newline="")
+    csv.writer(buf).writerows(rows)
+    return write_text(path, buf.getvalue())
 
 
 def _markdown(ds: xr.Dataset, stats_rows: list[list[str]]) -> str:
@@ -123,6 +125,6 @@ def write_report(out_dir: str | Path, report_dir: str | Path | None = None) -> l
         paths.append(figures.plot_histograms(ds, folder / f"histogram-{short}.png", resp))
         paths.append(figures.plot_sensitivity(ds, folder / f"sensitivity-{short}.png", resp))
     md = folder / "summary.md"
-    md.write_text(_markdown(ds, stats_rows), encoding="utf-8")
+    write_text(md, _markdown(ds, stats_rows))
     paths.append(md)
     return paths

@@ -19,9 +19,7 @@ DAFs dimensionless.
 from __future__ import annotations
 
 import json
-import os
 import re
-import tempfile
 from collections.abc import Iterator, Mapping
 from contextlib import contextmanager
 from pathlib import Path
@@ -30,6 +28,7 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
+from bridgedyn.atomic import atomic_path, write_text
 from bridgedyn.errors import InputError
 from bridgedyn.study.plan import StudyPlan
 
@@ -53,15 +52,6 @@ DATASET_FILE = "study.nc"
 _RUN_FILE = re.compile(r"run-(\d+)\.nc")
 
 
-def netcdf_engine() -> str:
-    """``h5netcdf`` (netCDF-4) when h5py is installed, else SciPy's netCDF-3 writer."""
-    try:
-        import h5py  # noqa: F401
-    except ImportError:
-        return "scipy"
-    return "h5netcdf"
-
-
 @contextmanager
 def _local_file_locks() -> Iterator[None]:
     """Make xarray lock files in this process, not through a Dask cluster.
@@ -79,26 +69,13 @@ def _local_file_locks() -> Iterator[None]:
 
 
 def _write_atomic(ds: xr.Dataset, target: Path) -> None:
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
-    os.close(fd)
-    try:
-        with _local_file_locks():
-            ds.to_netcdf(tmp, engine=netcdf_engine())
-        os.replace(tmp, target)
-    finally:
-        Path(tmp).unlink(missing_ok=True)
+    with atomic_path(target) as tmp, _local_file_locks():
+        ds.to_netcdf(tmp, engine="h5netcdf")
 
 
 def _load(path: Path) -> xr.Dataset:
     with _local_file_locks():
-        return xr.load_dataset(path, engine=netcdf_engine())
-
-
-def _write_text_atomic(text: str, target: Path) -> None:
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
-    with os.fdopen(fd, "w", encoding="utf-8") as f:
-        f.write(text)
-    os.replace(tmp, target)
+        return xr.load_dataset(path, engine="h5netcdf")
 
 
 def run_file(out_dir: str | Path, index: int) -> Path:
@@ -133,10 +110,10 @@ def open_store(out_dir: str | Path, plan: StudyPlan) -> Path:
             raise InputError("out", str(out), "holds the runs of another study (its plan "
                              "differs); give a new --out folder or empty this one")
         return out
-    _write_text_atomic(json.dumps({
+    write_text(meta, json.dumps({
         "name": plan.study.name, "digest": plan.digest, "n_runs": len(plan.runs),
         "varied": list(plan.varied), "study": plan.study.model_dump(mode="json"),
-    }, indent=2) + "\n", meta)
+    }, indent=2) + "\n")
     return out
 
 
