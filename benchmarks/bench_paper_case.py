@@ -62,6 +62,21 @@ def paper_case(integrator: str, repeat: int):
     return timed(run_scenario, sc, repeat=repeat)
 
 
+def print_modal_agreement(direct, modal) -> None:
+    """Table 5's quantities of the first (same load) and the last iteration, modal vs direct."""
+    names = (("span_max_displacement", "displacement"),
+             ("span_max_positive_moment", "positive moment"), ("span_min_moment", "negative moment"))
+    for which, label in ((0, "1st iteration (same load)"), (-1, "last iteration")):
+        parts = []
+        for attr, name in names:
+            worst = max(float(np.max(np.abs(getattr(m.iterations[which], attr)
+                                            / getattr(d.iterations[which], attr) - 1.0)))
+                        for d, m in zip(direct.runs, modal.runs, strict=True))
+            parts.append(f"{name} {100 * worst:.2f} %")
+        print(f"   modal vs direct, {label}, worst span: " + ", ".join(parts)
+              + " (target 0.5 % on Table 5's displacement and positive moment)")
+
+
 def transient_problem(speed_kmh: float):
     """The bridge, its matrices, Rayleigh damping and one speed's last-iteration load history."""
     sc = load_scenario(PAPER_CASE).with_speeds([speed_kmh])
@@ -271,15 +286,16 @@ def main(argv: list[str] | None = None) -> int:
 
     if not args.skip_paper:
         print("\n1. Paper case (anhanguera-900, 40/60/80 km/h, iterated to convergence)")
-        times = {}
+        times, results = {}, {}
         for integrator, target in (("newmark", 30.0), ("modal", 5.0)):
             t, res = paper_case(integrator, args.repeat)
-            times[integrator] = t
+            times[integrator], results[integrator] = t, res
             its = ", ".join(f"{r.speed_kmh:g} km/h: {len(r.iterations)} it"
                             f"{'' if r.converged else ' (NOT converged)'}" for r in res.runs)
             ok = "OK" if t < target else "SLOWER THAN TARGET"
             print(f"   {integrator:8s} {t:7.2f} s  (target < {target:g} s: {ok})  [{its}]")
         print(f"   ratio newmark / modal: {times['newmark'] / times['modal']:.1f}")
+        print_modal_agreement(results["newmark"], results["modal"])
 
     print(f"\n2. One bridge transient at {args.speed:g} km/h (last iteration's load history)")
     bridge, F, dt, C, a0, a1 = transient_problem(args.speed)
