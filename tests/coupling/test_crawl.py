@@ -75,3 +75,20 @@ def test_crawl_carries_the_centrifugal_force_of_the_run():
     dynamic = run.iterations[0].span_max_displacement[0]
     assert run.daf_displacement[0] == pytest.approx(1.0, abs=0.05)
     assert dynamic / still.span_max_displacement[0] > 2.0
+
+
+def test_every_daf_tends_to_one_at_crawling_speed():
+    """Two continuous 20 m spans, a flat road, 1 m/s, consistent loads: the dynamic run is
+    quasi-static, so the DAFs of displacement, sagging and hogging moment and torsion are 1
+    (measured within 4e-4; asserted within 0.2 %, the inertial part at 1 m/s being far smaller)."""
+    from coupling_beams import beam, flat_road
+
+    from bridgedyn.coupling import IterationOptions, run_moving_force
+    from bridgedyn.vehicle import library
+
+    b = beam(20.0, n_spans=2, element=1.0)
+    opt = IterationOptions(dt=5e-3, n_modes=12, load_mode="consistent")
+    r = run_moving_force(b, library.get("3C"), flat_road(x1=70.0), speed=1.0, lane_offset=1.0,
+                         options=opt)
+    for daf in (r.daf_displacement, r.daf_moment, r.daf_negative_moment, r.daf_torsion):
+        np.testing.assert_allclose(daf, 1.0, atol=2e-3)

@@ -33,6 +33,8 @@ QUANTITIES = (
     ("max_torsion_kNm", "max |torsion|", "kN·m", 1.0, lambda r: r.final.span_max_torsion),
     ("daf_displacement", "DAF displacement", "", 1.0, lambda r: r.daf_displacement),
     ("daf_moment", "DAF sagging moment", "", 1.0, lambda r: r.daf_moment),
+    ("daf_negative_moment", "DAF hogging moment", "", 1.0, lambda r: r.daf_negative_moment),
+    ("daf_torsion", "DAF torsion", "", 1.0, lambda r: r.daf_torsion),
 )
 
 

@@ -156,7 +156,7 @@ def run_coupled(bridge, vehicles, profile, *, speed: float, lane_offset: float =
         of the first vehicle; the crawl (for the DAF) is that of the first
         vehicle, with the wheels at their own positions.
     """
-    from bridgedyn.coupling.crawl import run_crawl
+    from bridgedyn.coupling.crawl import dynamic_amplification, run_crawl
     from bridgedyn.coupling.deviation import force_spectrum
     from bridgedyn.coupling.iteration import IterationOptions
     from bridgedyn.coupling.moving_load import condensed_deck_forces
@@ -252,11 +252,7 @@ def run_coupled(bridge, vehicles, profile, *, speed: float, lane_offset: float =
                       load_mode="wheels", history_stations=hist,
                       speed=speed if entries[0].speed is None else entries[0].speed,
                       centrifugal=opt.centrifugal_mass)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        daf_d = np.where(crawl.span_max_displacement > 0,
-                         env[0] / crawl.span_max_displacement, np.nan)
-        daf_m = np.where(crawl.span_max_positive_moment > 0,
-                         env[1] / crawl.span_max_positive_moment, np.nan)
+    daf = dynamic_amplification(record, crawl)
     if len(entries) > 1:
         warn.append("several vehicles: the DAF divides by the crawl of the first vehicle alone")
     if progress is not None:
@@ -267,7 +263,7 @@ def run_coupled(bridge, vehicles, profile, *, speed: float, lane_offset: float =
         converged=True, warnings=tuple(warn),
         crawl_span_max_displacement=crawl.span_max_displacement,
         crawl_span_max_positive_moment=crawl.span_max_positive_moment,
-        daf_displacement=daf_d, daf_moment=daf_m, method="coupled",
+        method="coupled", **daf,
         lane_offset=float(entries[0].lane_offset),
         load_mode="wheels", integrator=opt.integrator)
 

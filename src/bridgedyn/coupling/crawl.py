@@ -125,3 +125,25 @@ def run_crawl(bridge, vehicle, *, lane_offset: float = 0.0, direction: str = "fo
                          span_min_moment=env[2], span_max_torsion=env[3])
     cache.crawl[key] = result
     return result
+
+
+def dynamic_amplification(record, crawl: CrawlResult) -> dict[str, np.ndarray]:
+    """DAFs per span: the dynamic envelopes of ``record`` over the crawl's (module docstring).
+
+    Returns the ``SpeedRun`` fields ``daf_displacement``, ``daf_moment`` (sagging),
+    ``daf_negative_moment`` (hogging, ratio of magnitudes) and ``daf_torsion``, each
+    (n_spans,), NaN where the crawl value is zero or of the other sign.
+    """
+    pairs = {
+        "daf_displacement": (record.span_max_displacement, crawl.span_max_displacement),
+        "daf_moment": (record.span_max_positive_moment, crawl.span_max_positive_moment),
+        "daf_negative_moment": (-np.asarray(record.span_min_moment),
+                                -np.asarray(crawl.span_min_moment)),
+        "daf_torsion": (record.span_max_torsion, crawl.span_max_torsion),
+    }
+    out = {}
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for name, (dyn, static) in pairs.items():
+            dyn, static = np.asarray(dyn, dtype=float), np.asarray(static, dtype=float)
+            out[name] = np.where(static > 0, dyn / static, np.nan)
+    return out

@@ -44,7 +44,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from bridgedyn.coupling.bridge_run import BridgeSolver
-from bridgedyn.coupling.crawl import run_crawl
+from bridgedyn.coupling.crawl import dynamic_amplification, run_crawl
 from bridgedyn.coupling.deviation import deviation_floor, force_spectrum, srss_deviation
 from bridgedyn.coupling.moving_load import (
     LOAD_MODES,
@@ -312,19 +312,14 @@ def run_iterative(bridge, vehicle, profile, *, speed: float, lane_offset: float 
     crawl = run_crawl(bridge, vehicle, lane_offset=lane_offset, direction=direction,
                       entry_station=entry_station, load_mode=opt.load_mode,
                       history_stations=hist, speed=speed, centrifugal=opt.centrifugal_mass)
-    last = records[-1]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        daf_d = np.where(crawl.span_max_displacement > 0,
-                         last.span_max_displacement / crawl.span_max_displacement, np.nan)
-        daf_m = np.where(crawl.span_max_positive_moment > 0,
-                         last.span_max_positive_moment / crawl.span_max_positive_moment, np.nan)
+    daf = dynamic_amplification(records[-1], crawl)
     return SpeedRun(
         speed_kmh=ms_to_kmh(speed), speed=float(speed), dt=float(dt), t=path.t,
         cm_station=path.cm_station, wheel_stations=path.wheel_stations,
         iterations=tuple(records), converged=converged, warnings=tuple(run_warnings),
         crawl_span_max_displacement=crawl.span_max_displacement,
         crawl_span_max_positive_moment=crawl.span_max_positive_moment,
-        daf_displacement=daf_d, daf_moment=daf_m, method=method,
+        method=method, **daf,
         lane_offset=float(lane_offset), load_mode=opt.load_mode, integrator=opt.integrator)
 
 

@@ -121,7 +121,10 @@ class SpeedRun:
         Same envelopes from the quasi-static crawl of the same vehicle [m, kN·m].
     daf_displacement, daf_moment : ndarray (n_spans,)
         Last iteration's span maximum over the crawl maximum (NaN where the crawl
-        maximum is not positive).
+        maximum is not positive): displacement and positive (sagging) moment.
+    daf_negative_moment, daf_torsion : ndarray (n_spans,)
+        The same for the hogging moment (most negative, ratio of magnitudes) and
+        the largest torsion magnitude.
     method : str
         "iterative" or "moving-force".
     lane_offset : float
@@ -149,6 +152,8 @@ class SpeedRun:
     lane_offset: float = 0.0
     load_mode: str = "node"
     integrator: str = "newmark"
+    daf_negative_moment: np.ndarray | None = None
+    daf_torsion: np.ndarray | None = None
 
     @property
     def final(self) -> IterationRecord:

@@ -68,6 +68,11 @@ _SPAN_VARS = (
      lambda r: r.daf_displacement),
     ("daf_moment", "1", "dynamic amplification of the span positive moment (last iteration)",
      lambda r: r.daf_moment),
+    ("daf_negative_moment", "1",
+     "dynamic amplification of the span negative (hogging) moment (last iteration)",
+     lambda r: r.daf_negative_moment),
+    ("daf_torsion", "1", "dynamic amplification of the span torsion magnitude (last iteration)",
+     lambda r: r.daf_torsion),
 )
 
 
@@ -127,7 +132,9 @@ def to_dataset(result) -> xr.Dataset:
                 a = np.asarray(get(it), dtype=float)
                 it_data[name][(s, i, *(slice(0, k) for k in a.shape))] = a
         for name, _u, _ln, get in _SPAN_VARS:
-            span_data[name][s] = np.asarray(get(r), dtype=float)
+            value = get(r)
+            if value is not None:
+                span_data[name][s] = np.asarray(value, dtype=float)
 
     S, I = "speed", "iteration"
     data_vars = {

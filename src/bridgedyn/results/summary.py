@@ -22,7 +22,8 @@ Schema (every key always present; NaN and missing values are ``null``)::
           "spans": [{"span", "max_displacement_m", "max_positive_moment_kNm",
                      "min_moment_kNm", "max_torsion_kNm"}]}],
         "spans": [{"span", "crawl_max_displacement_m", "crawl_max_positive_moment_kNm",
-                   "daf_displacement", "daf_moment"}]}]
+                   "daf_displacement", "daf_moment", "daf_negative_moment",
+                   "daf_torsion"}]}]
     }
 
 Spans are numbered from 1 at abutment E1; displacements are downward
@@ -44,6 +45,10 @@ def _num(x) -> float | None:
         return None
     x = float(x)
     return x if math.isfinite(x) else None
+
+
+def _optional(values, k: int) -> float | None:
+    return None if values is None else _num(values[k])
 
 
 def deviation_between(run, a: int, b: int) -> float:
@@ -91,7 +96,9 @@ def _run(run) -> dict[str, Any]:
          "crawl_max_displacement_m": _num(run.crawl_span_max_displacement[k]),
          "crawl_max_positive_moment_kNm": _num(run.crawl_span_max_positive_moment[k]),
          "daf_displacement": _num(run.daf_displacement[k]),
-         "daf_moment": _num(run.daf_moment[k])}
+         "daf_moment": _num(run.daf_moment[k]),
+         "daf_negative_moment": _optional(run.daf_negative_moment, k),
+         "daf_torsion": _optional(run.daf_torsion, k)}
         for k in range(len(run.daf_displacement))
     ]
     return {

@@ -241,12 +241,14 @@ def daf_table(runs, code_rows) -> ComparisonTable:
         for k in range(len(run.daf_displacement)):
             c = codes.get(k + 1)
             row = [f"{run.speed_kmh:g}", str(k + 1), _f(run.daf_displacement[k], 3),
-                   _f(run.daf_moment[k], 3)]
+                   _f(run.daf_moment[k], 3),
+                   _f(None if run.daf_negative_moment is None else run.daf_negative_moment[k], 3),
+                   _f(None if run.daf_torsion is None else run.daf_torsion[k], 3)]
             row += [_f(c[key], 3) if c else _DASH
                     for key in ("nbr7188_civ", "nbr7187_phi", "aashto_1_plus_im")]
             rows.append(tuple(row))
-    cols = ("Speed [km/h]", "Span", "DAF u", "DAF M+", "NBR 7188 CIV", "NBR 7187 φ",
-            "AASHTO 1+IM")
+    cols = ("Speed [km/h]", "Span", "DAF u", "DAF M+", "DAF M-", "DAF T", "NBR 7188 CIV",
+            "NBR 7187 φ", "AASHTO 1+IM")
     note = ("DAF = span maximum of the last iteration over the maximum of a quasi-static "
             "crawl of the same vehicle on the same path. Codes: "
             + ("; ".join(code_rows[0]["clauses"][:3]) if code_rows else "none")
