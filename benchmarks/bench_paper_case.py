@@ -65,7 +65,8 @@ def paper_case(integrator: str, repeat: int):
 def print_modal_agreement(direct, modal) -> None:
     """Table 5's quantities of the first (same load) and the last iteration, modal vs direct."""
     names = (("span_max_displacement", "displacement"),
-             ("span_max_positive_moment", "positive moment"), ("span_min_moment", "negative moment"))
+             ("span_max_positive_moment", "positive moment"),
+             ("span_min_moment", "negative moment"))
     for which, label in ((0, "1st iteration (same load)"), (-1, "last iteration")):
         parts = []
         for attr, name in names:
