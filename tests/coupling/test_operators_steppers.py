@@ -6,7 +6,7 @@ import scipy.sparse as sp
 from coupling_beams import beam
 
 from bridgedyn.coupling import DeckOperators
-from bridgedyn.coupling.banded_newmark import BandedNewmark
+from bridgedyn.solvers.banded_newmark import BandedNewmark
 from bridgedyn.solvers.newmark import Newmark
 
 

@@ -34,7 +34,7 @@ import scipy.sparse.linalg as spla
 from scipy.linalg.blas import dsbmv
 from scipy.linalg.lapack import dpbtrs
 
-from bridgedyn.coupling.banded_newmark import banded_or_none
+from bridgedyn.solvers.banded_newmark import banded_or_none
 from bridgedyn.coupling.deck_operators import StepOperator
 from bridgedyn.errors import InputError
 from bridgedyn.solvers.modal_superposition import ModalSuperposition, residual_lag_filter
