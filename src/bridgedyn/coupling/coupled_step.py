@@ -74,8 +74,10 @@ class DirectBridge:
         self.n = self.M.shape[0]
         self._cap = max(64, int(cache_mb * 2**20 / (8 * self.n)))
         self._lu = None
-        self._Z = np.empty((self.n, 0))
-        self._slot: OrderedDict[int, int] = OrderedDict()   # DOF -> column of _Z, LRU order
+        # Cached A^-1 e_r as ROWS of _Zt (C order), so that gathering the few a step
+        # needs copies contiguous memory.
+        self._Zt = np.empty((0, self.n))
+        self._slot: OrderedDict[int, int] = OrderedDict()   # DOF -> row of _Zt, LRU order
         self.n_solves = 0
 
     def factorise(self, c0: float, c3: float) -> None:
@@ -89,12 +91,12 @@ class DirectBridge:
         return self._lu.solve(b)
 
     def _columns(self, rows: np.ndarray) -> np.ndarray:
-        """Slots in ``_Z`` holding ``A^{-1} e_r`` for each row (solved once, cached)."""
+        """Slots (rows of ``_Zt``) holding ``A^{-1} e_r`` for each row (solved once, cached)."""
         slot = self._slot
         missing = [r for r in rows.tolist() if r not in slot]
         if missing:
             need = len(slot) + len(missing)
-            if need > self._Z.shape[1]:
+            if need > self._Zt.shape[0]:
                 if need > self._cap:
                     # forget the least recently used columns (the wheels have moved on)
                     keep = set(rows.tolist())
@@ -105,15 +107,15 @@ class DirectBridge:
                             continue
                         slot.popitem(last=False)
                     self._compact()
-                grow = min(max(need, 2 * self._Z.shape[1], 64), max(self._cap, need))
-                Z = np.empty((self.n, grow))
-                Z[:, :self._Z.shape[1]] = self._Z
-                self._Z = Z
+                grow = min(max(need, 2 * self._Zt.shape[0], 64), max(self._cap, need))
+                Zt = np.empty((grow, self.n))
+                Zt[:self._Zt.shape[0]] = self._Zt
+                self._Zt = Zt
             E = np.zeros((self.n, len(missing)))
             E[missing, np.arange(len(missing))] = 1.0
             self.n_solves += 1
             base = len(slot)
-            self._Z[:, base:base + len(missing)] = self._lu.solve(E)
+            self._Zt[base:base + len(missing)] = self._lu.solve(E).T
             for j, r in enumerate(missing):
                 slot[r] = base + j
         for r in rows.tolist():
@@ -121,9 +123,9 @@ class DirectBridge:
         return np.fromiter((slot[r] for r in rows.tolist()), dtype=int, count=rows.size)
 
     def _compact(self) -> None:
-        """Pack the kept columns at the front of ``_Z``."""
+        """Pack the kept rows at the front of ``_Zt``."""
         old = np.array(list(self._slot.values()), dtype=int)
-        self._Z[:, :old.size] = self._Z[:, old]
+        self._Zt[:old.size] = self._Zt[old]
         for j, r in enumerate(list(self._slot)):
             self._slot[r] = j
 
@@ -131,8 +133,8 @@ class DirectBridge:
         """``A^{-1} G`` for ``G`` given as ``(rows, block)`` (distinct rows), shape (n, n_w)."""
         if rows.size == 0:
             return np.zeros((self.n, block.shape[1]))
-        slots = self._columns(rows)          # may reallocate _Z
-        return self._Z[:, slots] @ block
+        slots = self._columns(rows)          # may reallocate _Zt
+        return self._Zt[slots].T @ block
 
     def reduce(self, rows: np.ndarray, block: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The contact operator in this representation's coordinates (free DOFs: unchanged)."""
