@@ -186,10 +186,20 @@ def _run_speed(bridge, vehicle, profile, speed_kmh: float, a, options, report, t
               "progress": report}
     if traffic:
         vehicle = [VehicleEntry(vehicle, a.lane_offset, a.direction),
-                   *(VehicleEntry(t.vehicle.build(), t.lane_offset, t.direction, t.delay_s,
+                   *(VehicleEntry(_traffic_vehicle(t, k), t.lane_offset, t.direction,
+                                  t.delay_s,
                                   None if t.speed_kmh is None else kmh_to_ms(t.speed_kmh))
-                     for t in traffic)]
+                     for k, t in enumerate(traffic))]
     return method_runner(a.method)(bridge, vehicle, profile, **kwargs)
+
+
+def _traffic_vehicle(entry, k: int):
+    """Build a [[traffic]] vehicle; its errors name ``traffic[k].vehicle...``."""
+    try:
+        return entry.vehicle.build()
+    except InputError as exc:
+        field = exc.field.removeprefix("vehicle")
+        raise InputError(f"traffic[{k}].vehicle{field}", exc.value, exc.allowed) from None
 
 
 def _check_geometry(scenario: Scenario, bridge, vehicle) -> None:

@@ -20,7 +20,7 @@ def test_paper_road_defaults_and_calibration():
     assert prof.x[0] == -20.0 and prof.x[-1] >= 280.0
     assert prof.n_tracks == 2
     np.testing.assert_array_equal(prof.elevation[0], prof.elevation[1])
-    assert iri_of_profile(prof) == pytest.approx(4.10, rel=0.02)
+    assert iri_of_profile(prof) == pytest.approx(4.10, rel=1e-9)  # calibration is exact
 
 
 def test_build_psd_for_each_model():

@@ -100,24 +100,24 @@ def test_iso8608_profiles_iri_matches_mucka_relation():
 @pytest.mark.parametrize("reading", ["two-sided-cycles", "two-sided-radians"])
 def test_calibration_hits_target_iri(reading):
     """Paper section 2.3: IRI 4.10 m/km for alpha = 1.5e-6, beta = 1.85, 0.5-50 m. The IRI is
-    proportional to sqrt(PSD scale), so the scaled PSD gives the target within 2 % (issue 2)
-    and, in fact, to round-off with the same random numbers."""
+    proportional to sqrt(PSD scale), so the scaled PSD gives the target (issue 2 asks 2 %)
+    to round-off with the same random numbers (asserted to 1e-9)."""
     psd = HondaPSD(1.5e-6, 1.85, reading)
     scaled, achieved = calibrate_to_iri(psd, 4.10, length=1000.0, rng=7)
-    assert achieved == pytest.approx(4.10, rel=0.02)
+    assert achieved == pytest.approx(4.10, rel=1e-9)
     again = iri_of_profile(synthesize(scaled, length=1000.0, rng=7))
-    assert again == pytest.approx(4.10, rel=0.02)
+    assert again == pytest.approx(4.10, rel=1e-9)
     assert again == pytest.approx(achieved, rel=1e-12)
 
 
 def test_calibration_with_generator_does_not_advance_it():
     """With a Generator the calibration uses copies of its state: synthesising afterwards
-    with the same generator gives the calibrated IRI (within 2 %, in fact round-off)."""
+    with the same generator gives the calibrated IRI (to round-off, asserted to 1e-9)."""
     gen = np.random.default_rng(123)
     state = gen.bit_generator.state
     scaled, _ = calibrate_to_iri(ISO8608PSD(road_class="B"), 3.0, length=500.0, rng=gen)
     assert gen.bit_generator.state == state
-    assert iri_of_profile(synthesize(scaled, length=500.0, rng=gen)) == pytest.approx(3.0, rel=0.02)
+    assert iri_of_profile(synthesize(scaled, length=500.0, rng=gen)) == pytest.approx(3.0, rel=1e-9)
 
 
 def test_iri_of_flat_and_inclined_roads_is_zero():

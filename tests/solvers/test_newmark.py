@@ -77,3 +77,18 @@ def test_sparse_and_dense_agree():
 def test_bad_time_step_names_the_field(dt):
     with pytest.raises(InputError, match="dt"):
         Newmark([[1.0]], None, [[1.0]], dt)
+
+
+def test_bad_gamma_and_step_count_name_their_fields():
+    with pytest.raises(InputError, match="gamma"):
+        Newmark([[1.0]], None, [[1.0]], 0.1, gamma=-0.5)
+    with pytest.raises(InputError, match="n_steps"):
+        Newmark([[1.0]], None, [[1.0]], 0.1).run(np.zeros((1, 5)), n_steps=100)
+
+
+def test_negative_stiffness_is_refused_by_the_eigensolver():
+    """A stiffness with a negative eigenvalue is an unstable model, not a zero frequency."""
+    from bridgedyn.solvers.modal import modal
+
+    with pytest.raises(InputError, match="K"):
+        modal(np.diag([-1.0, 1.0, 2.0]), np.eye(3), 2)

@@ -228,7 +228,7 @@ def _add_supports(inp, fb: _Frame, align, laws, spans, support_deck, h):
         ground_top = None
         pier_nodes: list[int] = []
         if sup.kind == "pier":
-            pier_nodes = _add_pier(fb, sup.pier, axis - level * ez, frame, h)
+            pier_nodes = _add_pier(fb, sup.pier, axis - level * ez, frame)
             ground_top = pier_nodes[0]
         bearings = []
         for b in (b for b in inp.bearings if b.support == sup.name):
@@ -250,7 +250,7 @@ def _add_supports(inp, fb: _Frame, align, laws, spans, support_deck, h):
     return tuple(out)
 
 
-def _add_pier(fb: _Frame, pier, top_x, frame, h) -> list[int]:
+def _add_pier(fb: _Frame, pier, top_x, frame) -> list[int]:
     """Pier column nodes (top first) and elements; the base fixed or on springs."""
     mat = pier.material.build()
     sec = pier.section.build()

@@ -133,28 +133,3 @@ def banded_or_none(M, C, K, dt, *, beta=None, gamma=None, alpha=0.0, max_band: i
         return BandedNewmark(M, C, K, dt, beta=beta, gamma=gamma, alpha=alpha, max_band=max_band)
     except (np.linalg.LinAlgError, ValueError):
         return None
-
-
-class BandedCholesky:
-    """``K^-1`` by a banded Cholesky of the RCM-renumbered SPD matrix (many RHS at once).
-
-    Parameters
-    ----------
-    K : sparse (n, n), symmetric positive definite
-    """
-
-    def __init__(self, K) -> None:
-        K = sp.csr_matrix(K)
-        self.perm = reverse_cuthill_mckee(K, symmetric_mode=True).astype(int)
-        coo = sp.coo_matrix(K[self.perm][:, self.perm])
-        self.bandwidth = int(np.max(np.abs(coo.row - coo.col))) if coo.nnz else 0
-        self._chol = np.asfortranarray(
-            sla.cholesky_banded(_band(K, self.perm, self.bandwidth), lower=False))
-
-    def solve(self, B: np.ndarray) -> np.ndarray:
-        """``K^-1 B`` for B (n,) or (n, k)."""
-        B = np.asarray(B, dtype=float)
-        X = np.empty_like(B)
-        X[self.perm] = sla.cho_solve_banded((self._chol, False), B[self.perm],
-                                            check_finite=False)
-        return X

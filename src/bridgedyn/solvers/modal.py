@@ -74,6 +74,11 @@ def modal(K, M, n_modes: int, *, sigma: float = -1.0e-3) -> ModalResult:
         # eigsh returns M-orthonormal vectors up to round-off; renormalise exactly.
         mm = np.einsum("ij,ij->j", phi, M @ phi)
         phi = phi / np.sqrt(mm)
+    # Round-off may leave a rigid-body eigenvalue slightly below zero; a clearly negative
+    # one means K is not positive semi-definite (an unstable model), which must not pass.
+    if np.any(lam < -1e-8 * max(1.0, float(np.max(np.abs(lam))))):
+        raise InputError("K", float(lam.min()),
+                         "has a negative eigenvalue: the stiffness is not positive semi-definite")
     omega = np.sqrt(np.clip(lam, 0.0, None))
     # Fix the sign so the largest component of each mode is positive (repeatable output).
     idx = np.argmax(np.abs(phi), axis=0)

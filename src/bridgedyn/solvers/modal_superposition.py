@@ -53,7 +53,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from bridgedyn.errors import InputError
-from bridgedyn.solvers.newmark import Load, Matrix, TimeHistory, load_getter
+from bridgedyn.solvers.newmark import Load, Matrix, TimeHistory, load_getter, steps_of
 
 
 def _modal_damping(damping, omega: np.ndarray) -> np.ndarray:
@@ -257,7 +257,7 @@ class ModalSuperposition:
             return self._run_stepwise(force, n_steps, q0, qd0, dofs, observer)
         if force.shape[0] != self.n:
             raise InputError("force", force.shape, f"the load must have {self.n} rows, one per DOF")
-        n_t = force.shape[1]
+        n_t = steps_of(force, n_steps)
         p = self.modal_load(force)
         Q, Qd, Qdd = self.modal_response(p, q0, qd0)
         U = self.phi[dofs] @ Q
@@ -274,7 +274,7 @@ class ModalSuperposition:
 
     def _run_stepwise(self, force, n_steps, q0, qd0, dofs, observer) -> TimeHistory:
         get = load_getter(force, self.n)
-        n_t = n_steps if callable(force) else force.shape[1]
+        n_t = steps_of(force, n_steps)
         if n_t is None or n_t < 1:
             raise InputError("n_steps", n_t, "the number of time points must be >= 1")
         m = self.omega.size
