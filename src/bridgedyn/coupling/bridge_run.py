@@ -34,9 +34,9 @@ import scipy.sparse.linalg as spla
 from scipy.linalg.blas import dsbmv
 from scipy.linalg.lapack import dpbtrs
 
-from bridgedyn.solvers.banded_newmark import banded_or_none
 from bridgedyn.coupling.deck_operators import StepOperator
 from bridgedyn.errors import InputError
+from bridgedyn.solvers.banded_newmark import banded_or_none
 from bridgedyn.solvers.modal_superposition import ModalSuperposition, residual_lag_filter
 from bridgedyn.solvers.newmark import Newmark
 
