@@ -65,14 +65,15 @@ class AtomicFiles:
         return self
 
     def __exit__(self, exc_type, exc, tb) -> None:
-        if exc_type is None:
-            mode = 0o666 & ~_umask()
-            for target, tmp in self._staged.items():
-                os.chmod(tmp, mode)  # mkstemp makes 0600; give the usual permissions
-                os.replace(tmp, target)
-        else:
-            self.discard()
-        self._staged.clear()
+        try:
+            if exc_type is None:
+                # Every file is complete before the first one is moved; each move is atomic.
+                for target, tmp in self._staged.items():
+                    os.chmod(tmp, _FILE_MODE)  # mkstemp makes 0600; give the usual mode
+                    os.replace(tmp, target)
+        finally:
+            self.discard()  # whatever was not moved (an error, or a failed move)
+            self._staged.clear()
 
     def discard(self) -> None:
         """Remove every staged temporary file."""
@@ -89,6 +90,11 @@ def _umask() -> int:
     mask = os.umask(0)
     os.umask(mask)
     return mask
+
+
+#: Mode of the written files: 0666 less the umask, read once at import (reading the umask
+#: briefly sets it, which must not happen while other threads create files).
+_FILE_MODE = 0o666 & ~_umask()
 
 
 @contextmanager

@@ -136,3 +136,5 @@ def test_start_from_self_weight_adds_the_static_deflection(beam):
     shift = (sw.final.histories.vertical_displacement - rest.final.histories.vertical_displacement)
     np.testing.assert_allclose(shift, np.broadcast_to(shift[:, :1], shift.shape), atol=1e-12)
     assert -shift[0, 0] == pytest.approx(5 * MASS * G * L**4 / (384 * EI), rel=5e-3)
+    # the DAF is the vehicle's own, whatever the start
+    np.testing.assert_allclose(sw.daf_displacement, rest.daf_displacement, rtol=1e-9)

@@ -95,6 +95,10 @@ def test_self_weight_start_adds_the_static_state(flexible):
     diff = sw.final.histories.vertical_displacement - rest.final.histories.vertical_displacement
     assert np.allclose(diff, mid, rtol=1e-9, atol=1e-12)
     assert mid < 0
+    # The DAF is the vehicle's: the same from rest and from the self-weight state
+    # (review: it read 10x too large when the self-weight entered the numerator only).
+    np.testing.assert_allclose(sw.daf_displacement, rest.daf_displacement, rtol=1e-9)
+    np.testing.assert_allclose(sw.daf_moment, rest.daf_moment, rtol=1e-9)
 
 
 def test_relaxation_blends_the_contact_forces(flexible):

@@ -51,7 +51,8 @@ def test_consolidated_dataset_has_one_row_per_run_and_nan_for_failed(tmp_path):
     assert ds.sizes == {"run": len(plan.runs), "span": 2}
     assert str(ds["status"].sel(run=3).values) == "failed"
     assert np.isnan(ds["daf_moment"].sel(run=3)).all()
-    assert status_counts(ds) == {"ok": 11, "not-converged": 0, "failed": 1, "planned": 12,
+    assert status_counts(ds) == {"ok": 11, "warned": 0, "not-converged": 0, "failed": 1,
+                                 "planned": 12,
                                  "missing": 0}
     assert "road.iri_m_per_km" in ds.coords
 
@@ -120,3 +121,22 @@ def test_decimated_histories_are_stored_and_consolidated(tmp_path):
     assert ds["history_displacement"].shape == (len(plan.runs), 2, 5)
     np.testing.assert_array_equal(ds["history_time"].sel(run=0), t)
     assert np.isnan(ds["history_displacement"].sel(run=1)).all()
+
+
+def test_a_converged_run_with_a_trust_warning_is_kept_but_not_counted():
+    """Review: a run that converged but warns (lift-off, coarse dt) must not enter the
+    statistics; it is stored as "warned" with its reason. A run function that does not
+    report convergence is not trusted either."""
+    from bridgedyn.study.execute import _run_task
+    from bridgedyn.study.store import SPAN_VALUES
+
+    payload = {"index": 0, "speed_kmh": 60.0, "seed": 1, "replicate": 0, "values": {},
+               "bad_sample": "", "scenario": {}, "history_points": 0}
+    values = {k: [1.0, 1.0] for k in SPAN_VALUES}
+    warned = _run_task(payload, lambda *a: {**values, "converged": True,
+                                            "warnings": ["wheel 3 leaves the road"]})
+    assert (warned["status"], warned["reason"]) == ("warned", "wheel 3 leaves the road")
+    silent = _run_task(payload, lambda *a: dict(values))
+    assert silent["status"] == "not-converged"
+    clean = _run_task(payload, lambda *a: {**values, "converged": True, "warnings": []})
+    assert clean["status"] == "ok"

@@ -8,6 +8,11 @@ import sys
 import click
 import typer
 
+try:  # recent Typer raises the usage errors of its own copy of click
+    from typer._click.exceptions import ClickException as _TyperClickException
+except ImportError:  # pragma: no cover - older Typer uses click itself
+    _TyperClickException = click.ClickException
+
 from bridgedyn.errors import InputError
 
 app = typer.Typer(
@@ -52,12 +57,21 @@ def main(argv: list[str] | None = None) -> int:
     except InputError as exc:
         typer.echo(f"error: {exc}", err=True)
         return 2
-    except click.exceptions.Exit as exc:
+    except (click.exceptions.Exit, typer.Exit) as exc:
         return int(exc.exit_code or 0)
-    except click.exceptions.Abort:
+    except (click.exceptions.Abort, typer.Abort, KeyboardInterrupt):
         typer.echo("aborted", err=True)
         return 130
-    except click.ClickException as exc:
+    except (click.ClickException, _TyperClickException) as exc:
+        if type(exc).__name__ == "NoArgsIsHelpError":
+            # `bridgedyn` alone: the help is the answer, on stdout.
+            typer.echo(exc.format_message())
+            return 0
         typer.echo(f"error: {exc.format_message()}", err=True)
+        return 2
+    except OSError as exc:
+        # e.g. an output folder that cannot be created or written
+        where = f" {exc.filename}" if exc.filename else ""
+        typer.echo(f"error: cannot use{where}: {exc.strerror or exc}", err=True)
         return 2
     return status if isinstance(status, int) else 0

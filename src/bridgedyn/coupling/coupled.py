@@ -156,7 +156,7 @@ def run_coupled(bridge, vehicles, profile, *, speed: float, lane_offset: float =
         of the first vehicle; the crawl (for the DAF) is that of the first
         vehicle, with the wheels at their own positions.
     """
-    from bridgedyn.coupling.crawl import dynamic_amplification, run_crawl
+    from bridgedyn.coupling.crawl import SpanEnvelopes, dynamic_amplification, run_crawl
     from bridgedyn.coupling.deviation import force_spectrum
     from bridgedyn.coupling.iteration import IterationOptions
     from bridgedyn.coupling.moving_load import condensed_deck_forces
@@ -223,6 +223,7 @@ def run_coupled(bridge, vehicles, profile, *, speed: float, lane_offset: float =
                           output_operator=outputs.operator, history_rows=outputs.history_rows,
                           beta=beta, gamma=gamma, convective=convective, external=external)
     maximum, minimum, history = h.maximum, h.minimum, h.outputs
+    vehicle_only = SpanEnvelopes(*outputs.envelopes(maximum, minimum, len(bridge.spans)))
     if opt.start_from == "self-weight":
         sw = outputs.operator @ cache.self_weight_state() + outputs.self_weight_correction
         maximum, minimum = maximum + sw, minimum + sw
@@ -252,7 +253,7 @@ def run_coupled(bridge, vehicles, profile, *, speed: float, lane_offset: float =
                       load_mode="wheels", history_stations=hist,
                       speed=speed if entries[0].speed is None else entries[0].speed,
                       centrifugal=opt.centrifugal_mass)
-    daf = dynamic_amplification(record, crawl)
+    daf = dynamic_amplification(vehicle_only, crawl)
     if len(entries) > 1:
         warn.append("several vehicles: the DAF divides by the crawl of the first vehicle alone")
     if progress is not None:

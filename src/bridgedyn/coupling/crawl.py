@@ -127,8 +127,21 @@ def run_crawl(bridge, vehicle, *, lane_offset: float = 0.0, direction: str = "fo
     return result
 
 
+@dataclass(frozen=True)
+class SpanEnvelopes:
+    """Span envelopes of the vehicle's own response (no self-weight), the DAF's numerator."""
+
+    span_max_displacement: np.ndarray
+    span_max_positive_moment: np.ndarray
+    span_min_moment: np.ndarray
+    span_max_torsion: np.ndarray
+
+
 def dynamic_amplification(record, crawl: CrawlResult) -> dict[str, np.ndarray]:
     """DAFs per span: the dynamic envelopes of ``record`` over the crawl's (module docstring).
+
+    ``record`` holds the vehicle's response alone (:class:`SpanEnvelopes` or an
+    iteration record of a run from rest): the crawl carries no self-weight.
 
     Returns the ``SpeedRun`` fields ``daf_displacement``, ``daf_moment`` (sagging),
     ``daf_negative_moment`` (hogging, ratio of magnitudes) and ``daf_torsion``, each

@@ -11,7 +11,7 @@ The amplitudes are the one-sided ``|rfft|`` of F_z scaled to the amplitude
 of a sinusoid (2/n, 1/n for the mean and Nyquist terms). The mean (static
 weight) is removed first, so that the measure compares the interaction
 forces (the paper's Figs. 13-15 show no 0 Hz line), and only the band
-``f_min <= f <= f_max`` counts (default: all frequencies above 0 Hz up to
+``f_min < f <= f_max`` counts (default: all frequencies above 0 Hz up to
 Nyquist). The sign tells whether the forces grew (+) or shrank (-).
 
 On a smooth road the rigid-deck F_z is constant, its spectrum round-off, and

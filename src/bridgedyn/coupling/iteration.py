@@ -44,7 +44,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from bridgedyn.coupling.bridge_run import BridgeSolver
-from bridgedyn.coupling.crawl import dynamic_amplification, run_crawl
+from bridgedyn.coupling.crawl import SpanEnvelopes, dynamic_amplification, run_crawl
 from bridgedyn.coupling.deviation import deviation_floor, force_spectrum, srss_deviation
 from bridgedyn.coupling.moving_load import (
     LOAD_MODES,
@@ -274,6 +274,7 @@ def run_iterative(bridge, vehicle, profile, *, speed: float, lane_offset: float 
         rec = solver.run(load_history(forces, deck_forces), outputs.operator,
                          outputs.history_rows, readouts)
         maximum, minimum, history = rec.maximum, rec.minimum, rec.history
+        vehicle_only = SpanEnvelopes(*outputs.envelopes(maximum, minimum, len(bridge.spans)))
         if sw_out is not None:
             maximum, minimum = maximum + sw_out, minimum + sw_out
             history = history + sw_out[outputs.history_rows][:, None]
@@ -312,7 +313,7 @@ def run_iterative(bridge, vehicle, profile, *, speed: float, lane_offset: float 
     crawl = run_crawl(bridge, vehicle, lane_offset=lane_offset, direction=direction,
                       entry_station=entry_station, load_mode=opt.load_mode,
                       history_stations=hist, speed=speed, centrifugal=opt.centrifugal_mass)
-    daf = dynamic_amplification(records[-1], crawl)
+    daf = dynamic_amplification(vehicle_only, crawl)  # the last iteration's, without self-weight
     return SpeedRun(
         speed_kmh=ms_to_kmh(speed), speed=float(speed), dt=float(dt), t=path.t,
         cm_station=path.cm_station, wheel_stations=path.wheel_stations,

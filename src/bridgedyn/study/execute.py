@@ -166,10 +166,16 @@ def _run_task(payload: dict[str, Any], run_function: RunFunction) -> dict[str, A
             msg = f"the run function returned no {', '.join(missing)}"
             raise KeyError(msg)
         rec.update(out)
-        rec["converged"] = bool(out.get("converged", True))
-        rec["status"] = "ok" if rec["converged"] else "not-converged"
-        rec["reason"] = "" if rec["converged"] else "did not converge: " + "; ".join(
-            map(str, out.get("warnings", ())))
+        # A run function that does not say it converged is not trusted.
+        rec["converged"] = bool(out.get("converged", False))
+        warnings = "; ".join(map(str, out.get("warnings", ())))
+        if not rec["converged"]:
+            rec["status"], rec["reason"] = "not-converged", "did not converge: " + warnings
+        elif warnings:
+            # converged but not trusted (lift-off, coarse time step...): kept, not counted
+            rec["status"], rec["reason"] = "warned", warnings
+        else:
+            rec["status"], rec["reason"] = "ok", ""
     except Exception as exc:  # a failed run is a result of the study, not its end
         rec.update(status="failed", reason=f"{type(exc).__name__}: {exc}"[:2000])
     rec["elapsed_s"] = time.perf_counter() - t0
@@ -322,7 +328,7 @@ def _drive(client: Any, plan: StudyPlan, todo: list[RunSpec], out: Path,
                 counts["ran"] += 1
                 if rec["status"] == "failed":
                     counts["failed"] += 1
-                elif rec["status"] == "not-converged":
+                elif rec["status"] in ("not-converged", "warned"):
                     counts["not_converged"] += 1
             report()
             submit_next()

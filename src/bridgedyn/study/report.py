@@ -75,7 +75,8 @@ def _markdown(ds: xr.Dataset, stats_rows: list[list[str]]) -> str:
     counts = status_counts(ds)
     lines = [f"# Study {ds.attrs.get('name', '')}", "",
              f"Runs planned {counts['planned']}, stored {counts['planned'] - counts['missing']}: "
-             f"{counts['ok']} ok, {counts['not-converged']} not converged, "
+             f"{counts['ok']} ok, {counts['warned']} with a trust warning, "
+             f"{counts['not-converged']} not converged, "
              f"{counts['failed']} failed, {counts['missing']} missing. Statistics use the ok "
              "runs only.", ""]
     if counts["missing"]:

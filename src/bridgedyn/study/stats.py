@@ -33,7 +33,7 @@ CHARACTERISTIC_FRACTILE = 0.95
 
 
 def trusted(ds: xr.Dataset) -> xr.Dataset:
-    """The runs of ``ds`` that converged and did not fail."""
+    """The runs of ``ds`` that converged without a trust warning and did not fail."""
     return ds.isel(run=np.flatnonzero(np.asarray(ds["status"].values, dtype=str) == "ok"))
 
 
@@ -141,9 +141,9 @@ def sensitivity(ds: xr.Dataset, response: str = "daf_moment") -> dict[str, np.nd
 
 
 def status_counts(ds: xr.Dataset) -> dict[str, int]:
-    """Runs stored per status ("ok", "not-converged", "failed") and planned."""
+    """Runs stored per status ("ok", "warned", "not-converged", "failed") and planned."""
     status = np.asarray(ds["status"].values, dtype=str).tolist()
-    counts = {s: status.count(s) for s in ("ok", "not-converged", "failed")}
+    counts = {s: status.count(s) for s in ("ok", "warned", "not-converged", "failed")}
     counts["planned"] = int(ds.attrs.get("n_planned", len(status)))
     counts["missing"] = counts["planned"] - len(status)
     return counts

@@ -229,7 +229,7 @@ def consolidate(out_dir: str | Path) -> xr.Dataset:
         Variables: ``span_max_displacement`` [m], ``span_max_positive_moment``
         [kN·m], ``daf_displacement``, ``daf_moment`` (NaN for a failed run);
         per-run coordinates ``speed_kmh``, ``seed`` (digits), ``replicate``,
-        ``status`` ("ok", "not-converged", "failed"), ``reason``,
+        ``status`` ("ok", "warned", "not-converged", "failed"), ``reason``,
         ``converged``, ``n_iterations``, ``elapsed_s`` and one per varied
         scenario key (named by the key). Attributes: ``n_planned``,
         ``n_stored``, ``digest``, ``varied`` (JSON list).

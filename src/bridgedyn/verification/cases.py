@@ -490,7 +490,7 @@ def case_vehicle_modes(fast: bool = True) -> CaseResult:
 
     t0 = time.perf_counter()
     f = vehicle_modes(library.get("3C")).frequencies_hz
-    checks = tuple(Check(f"mode {k}: {label}", ref, float(f[k - 1]), 0.01, "Hz")
+    checks = tuple(Check(f"mode {k}: {label}", ref, float(f[k - 1]), 0.005, "Hz")
                    for k, ref, label in PAPER_VEHICLE_MODES)
     ks = np.array([k for k, _, _ in PAPER_VEHICLE_MODES])
     series = (Series("paper, Table 3", ks, np.array([r for _, r, _ in PAPER_VEHICLE_MODES]), "o"),
@@ -498,7 +498,9 @@ def case_vehicle_modes(fast: bool = True) -> CaseResult:
     return CaseResult(
         key="vehicle-modes", title="3C truck natural frequencies (paper, Table 3)",
         reference=f"{PAPER_SOURCE}, Table 3 (vehicle data of Table 1)",
-        tolerance_reason="1 %: the paper prints two decimals (0.005 Hz on 1.68 Hz is 0.3 %)",
+        tolerance_reason=("0.5 %: the paper prints two decimals (0.005 Hz on 1.68 Hz is 0.3 %) "
+                          "from rounded Table 1 data; bounce (1.673) and pitch (2.238) sit "
+                          "just outside the printed digit, and no reading of Table 1 is closer"),
         checks=checks, series=series, xlabel="mode", ylabel="frequency [Hz]",
         seconds=time.perf_counter() - t0)
 
