@@ -78,8 +78,6 @@ class RunResult:
         The bridge model (for figures and post-processing).
     profile : RoadProfile
         The road profile used by every speed.
-    warnings : tuple of str
-        Warnings that concern the whole run rather than one speed.
     """
 
     scenario: Scenario
@@ -90,7 +88,6 @@ class RunResult:
     seed: int
     bridge: object = None
     profile: object = None
-    warnings: tuple[str, ...] = ()
 
     @property
     def converged(self) -> bool:

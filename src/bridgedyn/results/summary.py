@@ -117,14 +117,12 @@ def _run(run) -> dict[str, Any]:
 
 
 def all_warnings(result) -> list[str]:
-    """Every speed's warnings (prefixed by the speed), then the run-level ones.
+    """Every speed's warnings, prefixed by the speed.
 
     A speed's warnings include its iterations' (e.g. wheel lift-off), as the
     coupling collects them into ``SpeedRun.warnings``.
     """
-    out = [f"{r.speed_kmh:g} km/h: {w}" for r in result.runs for w in r.warnings]
-    out += list(getattr(result, "warnings", ()))
-    return out
+    return [f"{r.speed_kmh:g} km/h: {w}" for r in result.runs for w in r.warnings]
 
 
 def is_trusted(result) -> bool:
