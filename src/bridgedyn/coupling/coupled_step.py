@@ -54,6 +54,7 @@ import scipy.sparse.linalg as spla
 
 from bridgedyn.coupling.contact import DeckContact
 from bridgedyn.errors import InputError
+from bridgedyn.solvers.newmark import newmark_coefficients
 
 
 class DirectBridge:
@@ -289,13 +290,6 @@ class CoupledHistory:
     minimum: np.ndarray
 
 
-def _coefficients(dt: float, beta: float, gamma: float) -> tuple[float, ...]:
-    b, g, h = beta, gamma, dt
-    # Displacement form of Newmark's rule (Chopra, Dynamics of Structures, table 5.4.2).
-    return (1.0 / (b * h * h), 1.0 / (b * h), 1.0 / (2.0 * b) - 1.0,
-            g / (b * h), g / b - 1.0, h * (g / (2.0 * b) - 1.0))
-
-
 def integrate_coupled(
     bridge: DirectBridge | ModalBridge,
     vehicles: VehicleBlock,
@@ -346,7 +340,7 @@ def integrate_coupled(
                          f"{vehicles.P.size}")
     if not dt > 0.0:
         raise InputError("dt", dt, "must be > 0")
-    c = _coefficients(dt, beta, gamma)
+    c = newmark_coefficients(dt, beta, gamma)
     c0, c1, c2, c3, c4, c5 = c
     bridge.factorise(c0, c3)
     vb = vehicles

@@ -27,7 +27,7 @@ from scipy.linalg.blas import dsbmv
 from scipy.linalg.lapack import dpbtrs
 from scipy.sparse.csgraph import reverse_cuthill_mckee
 
-from bridgedyn.solvers.newmark import Newmark
+from bridgedyn.solvers.newmark import Newmark, newmark_coefficients
 
 
 def _band(A: sp.spmatrix, p: np.ndarray, bw: int) -> np.ndarray:
@@ -55,10 +55,7 @@ class BandedNewmark:
         ref = Newmark(sp.eye(1, format="csr"), None, sp.eye(1, format="csr"), dt, beta=beta,
                       gamma=gamma, alpha=alpha)   # validates and fills the defaults
         self.dt, self.beta, self.gamma, self.alpha = ref.dt, ref.beta, ref.gamma, ref.alpha
-        b, g, h = self.beta, self.gamma, self.dt
-        # Chopra, table 5.4.2 (the same coefficients as Newmark).
-        self._c = (1.0 / (b * h * h), 1.0 / (b * h), 1.0 / (2.0 * b) - 1.0,
-                   g / (b * h), g / b - 1.0, h * (g / (2.0 * b) - 1.0))
+        self._c = newmark_coefficients(self.dt, self.beta, self.gamma)
         M, C, K = (sp.csr_matrix(X) for X in (M, C, K))
         self.n = K.shape[0]
         pattern = (abs(M) + abs(C) + abs(K)).tocsr()

@@ -62,6 +62,16 @@ class TimeHistory:
     dofs: np.ndarray
 
 
+def newmark_coefficients(dt: float, beta: float, gamma: float) -> tuple[float, ...]:
+    """(c0 .. c5) of the displacement form of Newmark's rule (Chopra, table 5.4.2).
+
+    ``a1 = c0 (u1 - u) - c1 v - c2 a`` and ``v1 = c3 (u1 - u) - c4 v - c5 a``.
+    """
+    b, g, h = beta, gamma, dt
+    return (1.0 / (b * h * h), 1.0 / (b * h), 1.0 / (2.0 * b) - 1.0,
+            g / (b * h), g / b - 1.0, h * (g / (2.0 * b) - 1.0))
+
+
 class _Factor:
     """LU factor of a dense or sparse matrix with one ``solve`` method."""
 
@@ -129,10 +139,7 @@ class Newmark:
         self.M = _as_operator(M, n)
         self.C = _as_operator(C, n)
         self.K = _as_operator(K, n)
-        b, g, h = self.beta, self.gamma, self.dt
-        # Coefficients of the displacement form of the scheme (Chopra, table 5.4.2).
-        self._c = (1.0 / (b * h * h), 1.0 / (b * h), 1.0 / (2.0 * b) - 1.0,
-                   g / (b * h), g / b - 1.0, h * (g / (2.0 * b) - 1.0))
+        self._c = newmark_coefficients(self.dt, self.beta, self.gamma)
         c0, _, _, c3, _, _ = self._c
         K_eff = self.M * c0 + (1.0 + alpha) * (self.C * c3 + self.K)
         self._factor = _Factor(K_eff)
