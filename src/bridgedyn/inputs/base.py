@@ -35,6 +35,12 @@ def key_path(loc: tuple[Any, ...], prefix: str = "") -> str:
 def input_error_from(exc: ValidationError, prefix: str = "") -> InputError:
     """Turn the first error of a pydantic ``ValidationError`` into an :class:`InputError`."""
     err = exc.errors(include_url=False)[0]
+    cause = (err.get("ctx") or {}).get("error")
+    if isinstance(cause, InputError):
+        # A validator that raised InputError named the exact field: keep it, under the loc.
+        inner = tuple(part for part in cause.field.split(".") if part)
+        path = key_path(tuple(err.get("loc", ())) + inner, prefix)
+        return InputError(path, cause.value, cause.allowed)
     path = key_path(tuple(err.get("loc", ())), prefix)
     kind = err.get("type", "")
     msg = err.get("msg", "invalid value")
