@@ -9,6 +9,7 @@ reduced on its worker and written to its own file as it arrives).
 
 Usage::
 
+    pip install -e ".[bench]"                        # psutil (and OpenSeesPy) for benchmarks
     python benchmarks/bench_study.py                  # the paper's bridge, 200 runs
     python benchmarks/bench_study.py --runs 60 --base straight-beam
     python benchmarks/bench_study.py --synthetic      # engine only: a Newmark run of ~0.1 s

@@ -37,7 +37,7 @@ from bridgedyn.coupling.coupled_step import (
     integrate_coupled,
 )
 from bridgedyn.coupling.results import IterationRecord, SpeedRun
-from bridgedyn.errors import InputError
+from bridgedyn.errors import InputError, require_positive
 
 
 def _road(profile, traffic: Traffic, approach: str) -> tuple[np.ndarray, np.ndarray]:
@@ -76,7 +76,7 @@ def _external_loads(bridge, ops, traffic: Traffic, opt) -> sp.csc_matrix | None:
     the contact applies, i.e. the centrifugal force with its moment and the
     superelevation terms of the static loads (zero on a straight flat deck).
     """
-    from bridgedyn.coupling.moving_load import wheel_deck_forces
+    from bridgedyn.coupling.moving_load import sum_wheel_loads, wheel_deck_forces
 
     total = None
     for e, p, sl in zip(traffic.entries, traffic.paths, traffic.wheel_slices, strict=True):
@@ -89,9 +89,8 @@ def _external_loads(bridge, ops, traffic: Traffic, opt) -> sp.csc_matrix | None:
         g[:, 3] += P * p.wheel_lateral[:, None] * path.wheels_on_deck
         if not np.any(np.abs(g) > 1e-9 * max(1.0, float(P.max()))):
             continue
-        for w in range(st.shape[0]):
-            Fw = ops.at(st[w], "consistent").load(g[w])
-            total = Fw if total is None else total + Fw
+        Fv = sum_wheel_loads([ops.at(st[w], "consistent") for w in range(st.shape[0])], g)
+        total = Fv if total is None else total + Fv
     return None if total is None else total.tocsc()
 
 
@@ -166,8 +165,7 @@ def run_coupled(bridge, vehicles, profile, *, speed: float, lane_offset: float =
     from bridgedyn.vehicle import condense_to_centre, vehicle_modes
 
     opt = options if options is not None else IterationOptions()
-    if not (speed > 0.0 and np.isfinite(speed)):
-        raise InputError("analysis.speed", speed, "a finite speed > 0 m/s")
+    require_positive("analysis.speed", speed)
     if approach not in ("smooth", "rough"):
         raise InputError("analysis.approach", approach, "'smooth' or 'rough'")
     if opt.alpha != 0.0:

@@ -49,6 +49,7 @@ from bridgedyn.coupling.deviation import deviation_floor, force_spectrum, srss_d
 from bridgedyn.coupling.moving_load import (
     LOAD_MODES,
     condensed_deck_forces,
+    sum_wheel_loads,
     wheel_deck_forces,
 )
 from bridgedyn.coupling.path import VehiclePath
@@ -251,11 +252,7 @@ def run_iterative(bridge, vehicle, profile, *, speed: float, lane_offset: float 
     def load_history(forces: np.ndarray, deck_forces: np.ndarray):
         if opt.load_mode == "wheels":
             g = wheel_deck_forces(vehicle, forces, path, geo_w, centrifugal=opt.centrifugal_mass)
-            F = None
-            for w, op in enumerate(wheel_ops):
-                Fw = op.load(g[w])
-                F = Fw if F is None else F + Fw
-            return F.tocsc()
+            return sum_wheel_loads(wheel_ops, g)
         return cm_op.load(deck_forces)
 
     on = path.cm_on_deck

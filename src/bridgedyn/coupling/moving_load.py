@@ -74,6 +74,19 @@ def centrifugal_mass(vehicle, which: Literal["total", "sprung", "none"] = "total
     raise InputError("centrifugal_mass", which, "'total', 'sprung' or 'none'")
 
 
+def sum_wheel_loads(wheel_operators, forces: np.ndarray) -> sp.csc_matrix:
+    """Sum of every wheel's load history: ``Σ_w L_w(t) g_w(t)``, sparse (n_free, n_t).
+
+    ``wheel_operators[w]`` is the step operator of wheel w (``.load(g) -> sparse``) and
+    ``forces[w]`` its deck-frame forces (6, n_t).
+    """
+    total = None
+    for op, g in zip(wheel_operators, forces, strict=True):
+        Fw = op.load(g)
+        total = Fw if total is None else total + Fw
+    return total.tocsc()
+
+
 def _inv_radius(radius: np.ndarray) -> np.ndarray:
     r = np.asarray(radius, dtype=float)
     with np.errstate(divide="ignore"):
@@ -188,9 +201,6 @@ def deck_load_history(bridge, path: VehiclePath, forces: np.ndarray,
         n_w = path.wheel_x.size
         if g.shape != (n_w, 6, path.n_t):
             raise InputError("forces", g.shape, f"({n_w}, 6, {path.n_t}) per-wheel deck forces")
-        total = None
-        for w in range(n_w):
-            Fw = ops.at(path.wheel_stations[w], "consistent").load(g[w])
-            total = Fw if total is None else total + Fw
-        return total.tocsc()
+        return sum_wheel_loads([ops.at(path.wheel_stations[w], "consistent")
+                                for w in range(n_w)], g)
     raise InputError("load_mode", mode, f"one of {LOAD_MODES}")
