@@ -48,6 +48,16 @@ def chord_residuals(X, bounds, out):
         _residual(X, bounds[k], bounds[k + 1], out[k])
 
 
+@nb.njit(cache=True)
+def column_abs_max(X, out):
+    """``out[j] = max(out[j], max_t |X[t, j]|)`` (no temporary of X's size)."""
+    for t in range(X.shape[0]):
+        for j in range(X.shape[1]):
+            v = abs(X[t, j])
+            if v > out[j]:
+                out[j] = v
+
+
 @nb.njit(cache=True, fastmath=FAST)
 def _dot(c, X, t):
     s = 0.0

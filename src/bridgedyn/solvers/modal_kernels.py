@@ -8,6 +8,8 @@ contiguous loop over modes that the compiler vectorises.
   (x = (q, q')), and ``q'' = p − 2ζω q' − ω² q`` at each step, the modal load
   ``p(t) = Φᵀ f(t)`` from the few loaded DOFs of each step (rows of Φ gathered from a
   CSC load);
+* :func:`second_difference` — the central second difference of q over a chunk (the
+  accelerations as direct Newmark records them);
 * :func:`lag_blocks` — the first-order lag ``z_t = E z_{t−1} + b0 f_t + b1 f_{t−1}`` of the
   static correction on the loaded DOFs (exact decay of the DOFs no longer loaded,
   folded into one output vector per block);
@@ -36,7 +38,7 @@ def modal_recurrence(coef, p, phi, indptr, indices, data, state, t0, Q, Qd, Qdd)
     steps: p (c, m), or, with p of shape (0, m), ``Σ_k f_k(t) φ_k`` from the CSC columns of
     F (indptr, indices, data) and the mode shapes phi (n, m). state (3, m): q, q', p at step
     t0 − 1 (at t0 = 0: q0, q'0, unused), updated in place. Q, Qd, Qdd (c, m): q, q', q''
-    at the steps (Qd of shape (0, m): not kept).
+    at the steps (Qd or Qdd of shape (0, m): not kept).
     """
     m = coef.shape[1]
     p00, p01, p10, p11 = coef[0].copy(), coef[1].copy(), coef[2].copy(), coef[3].copy()
@@ -45,6 +47,7 @@ def modal_recurrence(coef, p, phi, indptr, indices, data, state, t0, Q, Qd, Qdd)
     q, qd, pp = state[0].copy(), state[1].copy(), state[2].copy()
     given = p.shape[0] > 0
     keep_v = Qd.shape[0] > 0
+    keep_a = Qdd.shape[0] > 0
     pi = np.empty(m)
     for i in range(Q.shape[0]):
         t = t0 + i
@@ -64,13 +67,38 @@ def modal_recurrence(coef, p, phi, indptr, indices, data, state, t0, Q, Qd, Qdd)
                 q[j], qd[j] = qn, vn
         for j in range(m):
             Q[i, j] = q[j]
-            Qdd[i, j] = pi[j] - c2[j] * qd[j] - w2[j] * q[j]
             pp[j] = pi[j]
+        if keep_a:
+            for j in range(m):
+                Qdd[i, j] = pi[j] - c2[j] * qd[j] - w2[j] * q[j]
         if keep_v:
             Qd[i, :] = qd
     state[0, :] = q
     state[1, :] = qd
     state[2, :] = pp
+
+
+@nb.njit(cache=True)
+def second_difference(Q, before, t_start, rows, n_t, h2, R):
+    """``R[i] = (q_{t+1} − 2 q_t + q_{t−1}) / h²`` at the steps ``t = t_start + i``,
+    i < rows, from Q (c, m) (q at the steps ``t_start ..``, one more than ``rows`` where the
+    run goes on) and ``before`` (m,) (q at t_start − 1; at the start, q_0: the run starts
+    from rest); the run's last step (n_t − 1) takes the backward difference. The operations
+    in the order of the vectorised expression (no fastmath: the same bits)."""
+    m = Q.shape[1]
+    if n_t < 2:
+        R[:rows] = 0.0
+        return
+    n_c = min(rows, n_t - 1 - t_start)               # steps with a next one
+    for i in range(n_c):
+        prev = before if i == 0 else Q[i - 1]
+        for j in range(m):
+            R[i, j] = (Q[i + 1, j] - 2.0 * Q[i, j] + prev[j]) / h2
+    if n_c < rows:                                   # the run's last step
+        i = rows - 1
+        prev = before if i < 2 else Q[i - 2]
+        for j in range(m):
+            R[i, j] = (Q[i, j] - 2.0 * Q[i - 1, j] + prev[j]) / h2
 
 
 @nb.njit(cache=True)

@@ -11,10 +11,11 @@ asked, not the n_outputs × n_steps product:
    product per chunk; the step read-outs from the rows they need;
 4. the envelopes of every other output, exactly, by branch and bound on blocks of steps
    (:mod:`~bridgedyn.solvers.envelope`): a first pass evaluates every output at the block
-   ends and bounds it in between; a second pass refines the blocks that can hold an
-   extreme. With few modes the states of the first pass are kept; with many (memory
-   above :data:`KEEP_BYTES`) the second pass runs the recurrence again (the same
-   numbers).
+   ends and bounds it in between; two more passes refine the blocks that can hold an
+   extreme (each extreme's most promising block, then the others that can still beat
+   it). With few modes the states of the first pass are kept; with many (memory above
+   :data:`KEEP_BYTES`) the recurrence runs again (the same numbers) from the state kept
+   at each chunk's start, only over the chunks with blocks to refine.
 
 Units: those of the integrator (t, kN, m, s).
 """
@@ -31,6 +32,7 @@ from bridgedyn.solvers.modal_kernels import (
     live_sets,
     modal_recurrence,
     readouts,
+    second_difference,
 )
 from bridgedyn.solvers.recorder import Extremes, OutputRecorder, Recorded, _RunningExtremes
 
@@ -85,6 +87,8 @@ class RecordedTransient:
         self.S = S
         self.keep = 2 * self.m * self.n_t * 8 <= KEEP_BYTES
         self._kept: list = []
+        self._marks: list = []           # each chunk's starting state (first pass)
+        self._buffers = None
         b, a, _ = ms._lag
         self.E, self.b0, self.b1 = -float(a[1]), float(b[0]), float(b[1])
         self._lag()
@@ -105,41 +109,81 @@ class RecordedTransient:
                    self.E, self.b0, self.b1, self.maps.BT, self.z_ptr, self.Z, self.tail)
 
     # --------------------------------------------------------------- states
-    def chunks(self):
+    def _plan(self) -> list[tuple[int, int, int]]:
+        """(t_start, t_stop, t_end) of each time chunk: its own steps t_start .. t_stop − 1
+        (the run's last chunk: .. t_stop), its array of q the steps t_start .. t_end."""
+        m, n_t = self.m, self.n_t
+        second = self.ms.rates == "second difference"
+        steps = min(CHUNK_STEPS, CHUNK_BYTES // (8 * m) // CHUNK_ALIGN * CHUNK_ALIGN)
+        steps = max(steps, CHUNK_ALIGN)
+        plan = []
+        for t_start in range(0, max(n_t - 1, 1), steps):
+            t_stop = min(t_start + steps, n_t - 1)
+            t_end = min(t_stop + 1, n_t - 1) if second else t_stop   # the last step needed
+            plan.append((t_start, t_stop, t_end))
+        return plan
+
+    def chunks(self, wanted=None):
         """(first step, Q, R) of each time chunk; Q (rows, m) holds q at the steps
         ``first .. first + rows − 1`` (the last row is the next chunk's first), R the rates
         of the rate rows' states there: q'' of the modal equations, or (``rates="second
         difference"``) the central second difference of q (as :class:`SecondDifference`
         takes it of Newmark's displacements). Kept chunks are replayed; otherwise the
-        recurrence runs again (the same numbers)."""
+        recurrence runs again (the same numbers) from the state kept at each chunk's start
+        by the first pass, and only for the chunks ``wanted`` (bool per chunk; None:
+        every chunk). Without kept states, Q and R are views of buffers that the next
+        chunk overwrites."""
+        plan = self._plan()
         if self._kept:
-            yield from self._kept
+            yield from (item for i, item in enumerate(self._kept)
+                        if wanted is None or wanted[i])
             return
         m, n_t = self.m, self.n_t
         coef = self.ms.recurrence_coefficients
         second = self.ms.rates == "second difference"
         h2 = self.ms.dt ** 2
-        state = np.zeros((3, m))
-        steps = min(CHUNK_STEPS, CHUNK_BYTES // (8 * m) // CHUNK_ALIGN * CHUNK_ALIGN)
-        steps = max(steps, CHUNK_ALIGN)
-        carry_q = carry_a = before = None
+        first = not self._marks
+        if first:
+            state = np.zeros((3, m))
+            carry_q = carry_a = None
+            before = None
+        rows_max = max(t_end - t_start + 1 for t_start, _, t_end in plan)
+        if not self.keep:
+            if self._buffers is None:
+                self._buffers = (np.empty((rows_max, m)), np.empty((rows_max, m)))
+            Qbuf, Abuf = self._buffers
         no_p = np.zeros((0, m))
-        for t_start in range(0, max(n_t - 1, 1), steps):
-            t_stop = min(t_start + steps, n_t - 1)
-            t_end = min(t_stop + 1, n_t - 1) if second else t_stop   # the last step needed
-            Q, A = (np.empty((t_end - t_start + 1, m)) for _ in range(2))
+        for i, (t_start, t_stop, t_end) in enumerate(plan):
+            if first:
+                # The recurrence's state, the rows carried over and q before the chunk:
+                # enough to compute the chunk again alone.
+                self._marks.append((state.copy(), carry_q, carry_a, before))
+            elif wanted is not None and not wanted[i]:
+                continue
+            else:
+                state0, carry_q, carry_a, before = self._marks[i]
+                state = state0.copy()
+            n_rows = t_end - t_start + 1
+            if self.keep:
+                Q, A = np.empty((n_rows, m)), np.empty((n_rows if not second else 0, m))
+            else:
+                Q, A = Qbuf[:n_rows], Abuf[:n_rows if not second else 0]
             k = 0
             if carry_q is not None:
                 k = carry_q.shape[0]
-                Q[:k], A[:k] = carry_q, carry_a
-            if t_end - t_start + 1 > k:
+                Q[:k] = carry_q
+                if not second:
+                    A[:k] = carry_a
+            if n_rows > k:
                 modal_recurrence(coef, no_p, self.phi, self.indptr, self.indices, self.data,
                                  state, t_start + k, Q[k:], no_p, A[k:])
-            carry_q, carry_a = Q[t_stop - t_start:].copy(), A[t_stop - t_start:].copy()
+            carry_q = Q[t_stop - t_start:].copy()
+            carry_a = None if second else A[t_stop - t_start:].copy()
             rows = t_stop - t_start + 1
             if second:
-                R = _second_difference(Q, Q[0] if before is None else before, t_start, rows,
-                                       n_t, h2)
+                R = np.empty((rows, m)) if self.keep else Abuf[:rows]
+                second_difference(Q, Q[0] if before is None else before, t_start, rows, n_t,
+                                  h2, R)
                 before = Q[rows - 2].copy()
             else:
                 R = A[:rows]
@@ -176,18 +220,20 @@ class RecordedTransient:
                     rec.rate_history)]
         searches = [s for s in (self.out, self.rates) if s is not None]
         # Stage 1: each extreme's most promising block; stage 2: the blocks that can still
-        # beat (or tie at an earlier step) what stage 1 found. Without kept states, one
-        # pass in time order does both.
-        for stage in ((1, 2) if self.keep else (0,)):
+        # beat (or tie at an earlier step) what stage 1 found. Each replays only the chunks
+        # with blocks to refine (kept, or computed again from their starting states).
+        for stage in (1, 2):
             for srch in searches:
                 srch.select(stage)
-            if any(srch.pairs.shape[0] for srch in searches):
-                for t_start, Q, Qdd in self.chunks():
+            wanted = [any(srch.has_pairs(t_start, t_stop - t_start + 1) for srch in searches)
+                      for t_start, t_stop, _ in self._plan()]
+            if any(wanted):
+                for t_start, Q, Qdd in self.chunks(wanted):
                     if self.out is not None:
                         self.out.second_pass(t_start, Q)
                     if self.rates is not None:
                         self.rates.second_pass(t_start, Qdd)
-        self._kept = []                  # the states are not needed any more
+        self._kept, self._marks, self._buffers = [], [], None   # not needed any more
         if self.out is None:
             e = np.zeros(0)
             return Recorded(maximum=e, minimum=e, history=history, readouts=tuple(reads),
@@ -262,11 +308,16 @@ class _Search:
         return (int(np.searchsorted(ends[:-1], t_start)),
                 int(np.searchsorted(ends[1:], t_start + rows - 1, side="right")))
 
+    def has_pairs(self, t_start: int, rows: int) -> bool:
+        """Whether the chunk of ``rows`` steps from t_start has a block to refine."""
+        bi0, bi1 = self._blocks_in(t_start, rows)
+        return bool(self.pair_ptr[bi1] > self.pair_ptr[bi0])
+
     def first_pass(self, t_start, X, own) -> np.ndarray:
         """Block end values and bounds of every row; every step of the dense rows (returned,
         (n_dense, own))."""
         run, maps = self.run, self.maps
-        np.maximum(self.xmax, np.abs(X).max(axis=0), out=self.xmax)
+        env.column_abs_max(X, self.xmax)
         bi0, bi1 = self._blocks_in(t_start, X.shape[0])
         last = bi1 == self.n_b
         e_rows = self.ends[bi0:bi1 + (1 if last else 0)] - t_start
@@ -305,10 +356,9 @@ class _Search:
         self.ub[:, self.dense] = -np.inf
 
     def select(self, stage: int) -> None:
-        """The (block, row, sense) to refine: stage 0 every block whose bound reaches a value
-        attained; stage 1 the best of those per extreme; stage 2 the others that can still
-        beat (or tie) what stage 1 found."""
-        if stage < 2:
+        """The (block, row, sense) to refine: stage 1 each extreme's block of the largest
+        bound; stage 2 the others that can still beat (or tie) what stage 1 found."""
+        if stage == 1:
             self._prepare()
         ub = self.ub
         if stage == 1:
@@ -316,13 +366,10 @@ class _Search:
             r, s = np.nonzero(np.take_along_axis(ub, b[None], axis=0)[0] > -np.inf)
             blocks = b[r, s]
         else:
-            thr = self.bound.copy()
-            if stage == 2:
-                thr = np.where(self.step >= 0, np.maximum(thr, self.best), thr)
+            thr = np.where(self.step >= 0, np.maximum(self.bound, self.best), self.bound)
             mask = ub >= thr[None]
-            if stage == 2:
-                first = np.argmax(ub, axis=0)
-                mask[first, np.arange(self.n_out)[:, None], np.arange(2)[None, :]] = False
+            first = np.argmax(ub, axis=0)
+            mask[first, np.arange(self.n_out)[:, None], np.arange(2)[None, :]] = False
             blocks, r, s = np.nonzero(mask)
         order = np.argsort(blocks, kind="stable")
         self.pairs = np.ascontiguousarray(np.column_stack([r[order], s[order]]),
@@ -367,18 +414,3 @@ class _Search:
             maximum[d], minimum[d] = self.dense_max, self.dense_min
         return maximum, minimum, Extremes(mx, mn, smax, smin, cmax, cmin)
 
-
-def _second_difference(Q, before, t_start, rows, n_t, h2) -> np.ndarray:
-    """``(q_{t+1} − 2 q_t + q_{t−1}) / h²`` at the steps ``t_start .. t_start + rows − 1``
-    from Q (those steps and the next) and ``before`` (q at t_start − 1; at the start, q_0:
-    the run starts from rest); the last step of the run takes the backward difference."""
-    if n_t < 2:
-        return np.zeros((rows, Q.shape[1]))
-    X = np.vstack([before[None], Q])                 # X[i + 1] is step t_start + i
-    n_c = min(rows, n_t - 1 - t_start)               # steps with a next one
-    R = np.empty((rows, Q.shape[1]))
-    R[:n_c] = (X[2:n_c + 2] - 2.0 * X[1:n_c + 1] + X[:n_c]) / h2
-    if n_c < rows:                                   # the run's last step
-        i = rows - 1
-        R[i] = (X[i + 1] - 2.0 * X[i] + X[i - 1]) / h2
-    return R
