@@ -107,7 +107,8 @@ def refine_block(X, t0, owned, levels, pairs, A, B, live, tail, y0, y1, bound, t
     found so far (sense-signed), updated when this block beats them (ties: the earlier
     step); comp: the companion row of each row. ``owned``: the steps 0 .. owned − 1 of
     the block are its own (its last step is the next block's first). The sub-blocks'
-    chord residuals are computed when first needed and shared by every pair.
+    chord residuals are computed when first needed and shared by every pair; a row's
+    values and sub-block bounds are shared by its two senses (consecutive pairs).
     """
     n = X.shape[0] - 1
     nc = X.shape[1]
@@ -118,6 +119,8 @@ def refine_block(X, t0, owned, levels, pairs, A, B, live, tail, y0, y1, bound, t
         res_off[lev + 1] = res_off[lev] + (n + levels[lev] - 1) // levels[lev]
     res = np.empty((max(res_off[n_lev], 1), nc))
     have = np.zeros(max(res_off[n_lev], 1), dtype=np.bool_)
+    rho_of = np.empty(max(res_off[n_lev], 1))            # |c| · residual, of the row
+    rho_gen = np.zeros(max(res_off[n_lev], 1), dtype=np.int64)
     c = np.empty(nc)
     ac = np.empty(nc)
     cc = np.empty(nc)
@@ -132,23 +135,26 @@ def refine_block(X, t0, owned, levels, pairs, A, B, live, tail, y0, y1, bound, t
     kid_b = np.empty(64, dtype=np.int64)
     kid_ub = np.empty(64)
     gen = 0
+    r_prev = -1
     for p in range(pairs.shape[0]):
         r, s = pairs[p, 0], pairs[p, 1]
         sense = 1.0 if s == 0 else -1.0
-        _coefficients(r, sense, A, B, live, tail, c)
-        for j in range(nc):
-            ac[j] = abs(c[j])
+        if r != r_prev:             # yv: the row's values (unsigned), kept for its other sense
+            _coefficients(r, 1.0, A, B, live, tail, c)
+            for j in range(nc):
+                ac[j] = abs(c[j])
+            gen += 1
+            yv[0] = y0[r]
+            seen[0] = gen
+            yv[n] = y1[r]
+            seen[n] = gen
+            r_prev = r
         thr = bound[r, s]
         if step[r, s] >= 0 and best[r, s] > thr:
             thr = best[r, s]
-        gen += 1
-        yv[0] = sense * y0[r]
-        seen[0] = gen
-        yv[n] = sense * y1[r]
-        seen[n] = gen
-        bb_v, bb_t = yv[0], 0
-        if owned > n and n > 0 and yv[n] > bb_v:
-            bb_v, bb_t = yv[n], n
+        bb_v, bb_t = sense * yv[0], 0
+        if owned > n and n > 0 and sense * yv[n] > bb_v:
+            bb_v, bb_t = sense * yv[n], n
         st_lev[0], st_a[0], st_b[0], st_ub[0] = 0, 0, n, np.inf
         top = 1
         while top > 0:
@@ -160,11 +166,11 @@ def refine_block(X, t0, owned, levels, pairs, A, B, live, tail, y0, y1, bound, t
             if lev == n_lev - 1:                  # the finest level: every step
                 for t in range(a + 1, b):
                     if seen[t] != gen:
-                        v = _dot(c, X, t)
-                        yv[t] = v
+                        yv[t] = _dot(c, X, t)
                         seen[t] = gen
-                        if v > bb_v or (v == bb_v and t < bb_t):
-                            bb_v, bb_t = v, t
+                    v = sense * yv[t]
+                    if v > bb_v or (v == bb_v and t < bb_t):
+                        bb_v, bb_t = v, t
                 continue
             size = levels[lev + 1]
             nk = 0
@@ -173,21 +179,24 @@ def refine_block(X, t0, owned, levels, pairs, A, B, live, tail, y0, y1, bound, t
                 kb = min(ka + size, n)
                 for t in (ka, kb):
                     if seen[t] != gen:
-                        v = _dot(c, X, t)
-                        yv[t] = v
+                        yv[t] = _dot(c, X, t)
                         seen[t] = gen
-                        if t < owned and (v > bb_v or (v == bb_v and t < bb_t)):
-                            bb_v, bb_t = v, t
+                    v = sense * yv[t]
+                    if t < owned and (v > bb_v or (v == bb_v and t < bb_t)):
+                        bb_v, bb_t = v, t
                 kid_a[nk], kid_b[nk] = ka, kb
                 if kb - ka > 1:
                     row = res_off[lev + 1] + k
-                    if not have[row]:
-                        _residual(X, ka, kb, res[row])
-                        have[row] = True
-                    rho = 0.0
-                    for j in range(nc):
-                        rho += ac[j] * res[row, j]
-                    kid_ub[nk] = max(yv[ka], yv[kb]) + rho + tol[r]
+                    if rho_gen[row] != gen:
+                        if not have[row]:
+                            _residual(X, ka, kb, res[row])
+                            have[row] = True
+                        rho = 0.0
+                        for j in range(nc):
+                            rho += ac[j] * res[row, j]
+                        rho_of[row] = rho
+                        rho_gen[row] = gen
+                    kid_ub[nk] = max(sense * yv[ka], sense * yv[kb]) + rho_of[row] + tol[r]
                 else:
                     kid_ub[nk] = -np.inf
                 nk += 1
