@@ -49,6 +49,69 @@ def chord_residuals(X, bounds, out):
 
 
 @nb.njit(cache=True)
+def block_bounds(E1, D1, tol, dense, ub):
+    """Each block's bound of every row, sense-signed (n_b, n_rows, 2):
+    ``max(E1[b], E1[b + 1]) + D1[b] + tol`` and ``−(min(E1[b], E1[b + 1]) − D1[b] − tol)``
+    from the values at the block ends E1 (n_b + 1, n_rows) and the chord bounds D1
+    (n_b, n_rows); −inf for the ``dense`` rows (evaluated at every step)."""
+    n_b, n_rows = D1.shape
+    for b in range(n_b):
+        for r in range(n_rows):
+            if dense[r]:
+                ub[b, r, 0] = -np.inf
+                ub[b, r, 1] = -np.inf
+            else:
+                e0, e1 = E1[b, r], E1[b + 1, r]
+                ub[b, r, 0] = max(e0, e1) + D1[b, r] + tol[r]
+                ub[b, r, 1] = -(min(e0, e1) - D1[b, r] - tol[r])
+
+
+@nb.njit(cache=True)
+def best_blocks(ub):
+    """The block of the largest bound of each (row, sense) (the first of equal ones)."""
+    n_b, n_rows = ub.shape[0], ub.shape[1]
+    first = np.zeros((n_rows, 2), dtype=np.int64)
+    for r in range(n_rows):
+        for s in range(2):
+            for b in range(1, n_b):
+                if ub[b, r, s] > ub[first[r, s], r, s]:
+                    first[r, s] = b
+    return first
+
+
+@nb.njit(cache=True)
+def select_pairs(ub, thr, first, stage):
+    """The (row, sense) pairs to refine in each block, in block order, then row, sense:
+    stage 1 the block ``first`` of each pair whose bound is finite; stage 2 every other
+    block whose bound reaches ``thr`` (n_rows, 2). Returns (pairs (p, 2), ptr (n_b + 1))."""
+    n_b, n_rows = ub.shape[0], ub.shape[1]
+    count = np.zeros(n_b + 1, dtype=np.int64)
+    for pass_ in range(2):
+        if pass_ == 1:
+            for b in range(n_b):
+                count[b + 1] += count[b]
+            pairs = np.empty((count[n_b], 2), dtype=np.int64)
+            fill = count[:n_b].copy()
+        for b in range(n_b if stage == 2 else 1):
+            for r in range(n_rows):
+                for s in range(2):
+                    if stage == 1:
+                        k = first[r, s]
+                        take = ub[k, r, s] > -np.inf
+                    else:
+                        k = b
+                        take = ub[b, r, s] >= thr[r, s] and first[r, s] != b
+                    if take:
+                        if pass_ == 0:
+                            count[k + 1] += 1
+                        else:
+                            pairs[fill[k], 0] = r
+                            pairs[fill[k], 1] = s
+                            fill[k] += 1
+    return pairs, count
+
+
+@nb.njit(cache=True)
 def column_abs_max(X, out):
     """``out[j] = max(out[j], max_t |X[t, j]|)`` (no temporary of X's size)."""
     for t in range(X.shape[0]):

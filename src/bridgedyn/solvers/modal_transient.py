@@ -352,33 +352,24 @@ class _Search:
             f_max = float(np.abs(run.data).max()) if run.data.size else 0.0
             scale = scale + maps.absBT.sum(axis=0) * f_max + np.abs(run.tail).max(axis=0)
         self.tol = env.TOLERANCE * scale
-        E1, D1 = self.E1, self.D1
+        E1 = self.E1
         self.bound = np.column_stack([E1.max(axis=0), -E1.min(axis=0)])
-        hi = np.maximum(E1[:-1], E1[1:]) + D1 + self.tol
-        lo = np.minimum(E1[:-1], E1[1:]) - D1 - self.tol
-        self.ub = np.stack([hi, -lo], axis=2)            # (n_b, n_out, 2), sense-signed
-        self.ub[:, self.dense] = -np.inf
+        self.ub = np.empty((self.n_b, self.n_out, 2))     # sense-signed
+        dense = np.zeros(self.n_out, dtype=np.bool_)
+        dense[self.dense] = True
+        env.block_bounds(E1, self.D1, self.tol, dense, self.ub)
+        self.first = env.best_blocks(self.ub)
 
     def select(self, stage: int) -> None:
         """The (block, row, sense) to refine: stage 1 each extreme's block of the largest
         bound; stage 2 the others that can still beat (or tie) what stage 1 found."""
         if stage == 1:
             self._prepare()
-        ub = self.ub
-        if stage == 1:
-            b = np.argmax(ub, axis=0)                   # (n_out, 2)
-            r, s = np.nonzero(np.take_along_axis(ub, b[None], axis=0)[0] > -np.inf)
-            blocks = b[r, s]
+            thr = self.bound
         else:
             thr = np.where(self.step >= 0, np.maximum(self.bound, self.best), self.bound)
-            mask = ub >= thr[None]
-            first = np.argmax(ub, axis=0)
-            mask[first, np.arange(self.n_out)[:, None], np.arange(2)[None, :]] = False
-            blocks, r, s = np.nonzero(mask)
-        order = np.argsort(blocks, kind="stable")
-        self.pairs = np.ascontiguousarray(np.column_stack([r[order], s[order]]),
-                                          dtype=np.int64)
-        self.pair_ptr = np.searchsorted(blocks[order], np.arange(self.n_b + 1)).astype(np.int64)
+        self.pairs, self.pair_ptr = env.select_pairs(self.ub, np.ascontiguousarray(thr),
+                                                     self.first, stage)
 
     def second_pass(self, t_start, X) -> None:
         """Refine the chosen blocks of this chunk (blocks in time order)."""
