@@ -106,7 +106,7 @@ def _assert_same(new, ref, tol=TOL, rates=True):
 def problem():
     K, M = _system()
     md = modal(K, M, 14)
-    n_t = 3100                              # 12 first-level blocks, a short last one
+    n_t = 3100                              # 48 first-level blocks, a short last one
     return K, M, md, _moving_load(K.shape[0], n_t), n_t
 
 
@@ -174,6 +174,93 @@ def test_second_difference_rates_without_kept_states(problem, monkeypatch):
     monkeypatch.setattr(modal_transient, "KEEP_BYTES", 0)
     monkeypatch.setattr(modal_transient, "CHUNK_STEPS", 512)
     _assert_same(ms.run_recorded(F, _recorder(K.shape[0], n_t)), kept, tol=1e-13)
+
+
+def test_the_refinement_recomputes_only_the_chunks_it_needs(problem, monkeypatch):
+    """Without kept states, the refinement passes run the recurrence again only over the
+    chunks with blocks to refine, each from the state the first pass kept at its start: a
+    load that leaves the structure halfway (free decay after it) leaves chunks out, and the
+    record is the kept one (1e-13: the same numbers) and the reference's (1e-10)."""
+    K, M, md, F, n_t = problem
+    F = sp.csc_matrix(F.multiply((np.arange(n_t) < n_t // 2)[None, :]))
+    ms = ModalSuperposition(K, M, md, (0.4, 2e-3), 2e-3)
+    kept = ms.run_recorded(F, _recorder(K.shape[0], n_t))
+    calls = []
+    recurrence = modal_transient.modal_recurrence
+
+    def counted(*args):
+        calls.append(args[7])                       # the chunk's first step
+        recurrence(*args)
+
+    monkeypatch.setattr(modal_transient, "KEEP_BYTES", 0)
+    monkeypatch.setattr(modal_transient, "CHUNK_STEPS", 256)
+    monkeypatch.setattr(modal_transient, "modal_recurrence", counted)
+    again = ms.run_recorded(F, _recorder(K.shape[0], n_t))
+    n_chunks = -(-(n_t - 1) // 256)
+    assert len(calls) < 3 * n_chunks                # the first pass, then fewer than two
+    assert len(calls) > n_chunks                    # ... but some refinement ran
+    _assert_same(again, kept, tol=1e-13)
+    _assert_same(again, reference_run(ms, F, _recorder(K.shape[0], n_t)))
+
+
+def test_second_difference_kernel_is_the_recorders_second_difference():
+    """The compiled second difference of a chunked history (the complete modal path's
+    accelerations) equals :class:`SecondDifference` (the banded Newmark's) bit for bit:
+    the same operations in the same order, chunk boundaries and the last step's backward
+    difference included."""
+    from bridgedyn.solvers.modal_kernels import second_difference
+    from bridgedyn.solvers.recorder import SecondDifference
+
+    rng = np.random.default_rng(3)
+    n_t, m, h = 1000, 7, 1.3e-3
+    Q = np.cumsum(rng.normal(size=(n_t, m)), axis=0)
+    ref = SecondDifference(h)
+    parts = [ref.push(0, Q[:400].T)[1], ref.push(400, Q[400:].T)[1], ref.finish()[1]]
+    expected = np.concatenate(parts, axis=1).T
+    got = np.empty((n_t, m))
+    for t0, t1 in ((0, 300), (300, 640), (640, n_t - 1)):   # as the transient's chunks
+        rows = t1 - t0 + 1
+        R = np.empty((rows, m))
+        second_difference(Q[t0:min(t1 + 1, n_t - 1) + 1], Q[max(t0 - 1, 0)], t0, rows, n_t,
+                          h * h, R)
+        got[t0:t0 + rows] = R
+    np.testing.assert_array_equal(got, expected)
+
+
+def test_selection_kernels_equal_the_numpy_selection():
+    """The compiled block bounds and pair selection equal the vectorised numpy
+    expressions they replaced (bounds bit for bit, the same pairs in the same order)."""
+    from bridgedyn.solvers import envelope as env
+
+    rng = np.random.default_rng(4)
+    n_b, n_out = 37, 23
+    E1, D1 = rng.normal(size=(n_b + 1, n_out)), rng.uniform(0, 0.3, (n_b, n_out))
+    tol = rng.uniform(0, 1e-3, n_out)
+    dense = np.zeros(n_out, dtype=bool)
+    dense[[2, 11]] = True
+    ub = np.empty((n_b, n_out, 2))
+    env.block_bounds(E1, D1, tol, dense, ub)
+    hi = np.maximum(E1[:-1], E1[1:]) + D1 + tol
+    lo = np.minimum(E1[:-1], E1[1:]) - D1 - tol
+    ref = np.stack([hi, -lo], axis=2)
+    ref[:, dense] = -np.inf
+    np.testing.assert_array_equal(ub, ref)
+    first = env.best_blocks(ub)
+    np.testing.assert_array_equal(first, np.argmax(ref, axis=0))
+    thr = np.column_stack([E1.max(axis=0), -E1.min(axis=0)]) + rng.uniform(-0.2, 0.2,
+                                                                            (n_out, 2))
+    for stage in (1, 2):
+        pairs, ptr = env.select_pairs(ub, thr, first, stage)
+        if stage == 1:
+            r, s = np.nonzero(np.take_along_axis(ref, first[None], axis=0)[0] > -np.inf)
+            blocks = first[r, s]
+        else:
+            mask = ref >= thr[None]
+            mask[first, np.arange(n_out)[:, None], np.arange(2)[None, :]] = False
+            blocks, r, s = np.nonzero(mask)
+        order = np.argsort(blocks, kind="stable")
+        np.testing.assert_array_equal(pairs, np.column_stack([r[order], s[order]]))
+        np.testing.assert_array_equal(ptr, np.searchsorted(blocks[order], np.arange(n_b + 1)))
 
 
 @pytest.mark.parametrize("n_t", [1, 2, 3, 257, 513])
