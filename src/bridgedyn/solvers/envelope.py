@@ -71,10 +71,12 @@ def best_blocks(ub):
     """The block of the largest bound of each (row, sense) (the first of equal ones)."""
     n_b, n_rows = ub.shape[0], ub.shape[1]
     first = np.zeros((n_rows, 2), dtype=np.int64)
-    for r in range(n_rows):
-        for s in range(2):
-            for b in range(1, n_b):
-                if ub[b, r, s] > ub[first[r, s], r, s]:
+    top = ub[0].copy()
+    for b in range(1, n_b):               # in memory order
+        for r in range(n_rows):
+            for s in range(2):
+                if ub[b, r, s] > top[r, s]:
+                    top[r, s] = ub[b, r, s]
                     first[r, s] = b
     return first
 

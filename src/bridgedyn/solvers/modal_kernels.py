@@ -278,12 +278,14 @@ def _lag_level1(b, ends, live_ptr, live, z_ptr, Z, E, tail, BT, absBT, last, E1,
 @nb.njit(cache=True, fastmath=FAST)
 def lag_outputs(BT, indptr, spos, vals, E, b0, b1, state, t0, Y):
     """Add the lagged static correction of a few output rows over the chunk of steps
-    ``t0 ..`` to Y (rows, c): ``w_t = B[:, S_t] f_t`` (BT = Bᵀ, (n_S, rows)),
+    ``t0 ..`` to Y (c, rows), time-major: ``w_t = B[:, S_t] f_t`` (BT = Bᵀ, (n_S, rows)),
     ``y_t = E y_{t−1} + b0 w_t + b1 w_{t−1}`` (``y_0 = w_0``: steady state); state (2, rows)
     = y, w of step t0 − 1, updated."""
     nr = BT.shape[1]
     w = np.empty(nr)
-    for i in range(Y.shape[1]):
+    y_prev = state[0].copy()
+    w_prev = state[1].copy()
+    for i in range(Y.shape[0]):
         t = t0 + i
         w[:] = 0.0
         for k in range(indptr[t], indptr[t + 1]):
@@ -291,8 +293,11 @@ def lag_outputs(BT, indptr, spos, vals, E, b0, b1, state, t0, Y):
             f = vals[k]
             for r in range(nr):
                 w[r] += BT[col, r] * f
+        Yi = Y[i]
         for r in range(nr):
-            y = w[r] if t == 0 else E * state[0, r] + b0 * w[r] + b1 * state[1, r]
-            state[0, r] = y
-            state[1, r] = w[r]
-            Y[r, i] += y
+            y = w[r] if t == 0 else E * y_prev[r] + b0 * w[r] + b1 * w_prev[r]
+            y_prev[r] = y
+            w_prev[r] = w[r]
+            Yi[r] += y
+    state[0, :] = y_prev
+    state[1, :] = w_prev

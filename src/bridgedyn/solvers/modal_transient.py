@@ -217,11 +217,12 @@ class RecordedTransient:
                 readouts(Q[:own], t_start, self.phi_D, *args, out)
             if self.out is not None:
                 Yd = self.out.first_pass(t_start, Q, own)
-                history[:, t_start:t_start + own] = Yd[self.out.dense_pos_of(rec.history_rows)]
+                history[:, t_start:t_start + own] = \
+                    Yd[:, self.out.dense_pos_of(rec.history_rows)].T
             if self.rates is not None:
                 Ya = self.rates.first_pass(t_start, Qdd, own)
-                rate_hist[:, t_start:t_start + own] = Ya[self.rates.dense_pos_of(
-                    rec.rate_history)]
+                rate_hist[:, t_start:t_start + own] = \
+                    Ya[:, self.rates.dense_pos_of(rec.rate_history)].T
         searches = [s for s in (self.out, self.rates) if s is not None]
         # Stage 1: each extreme's most promising block; stage 2: the blocks that can still
         # beat (or tie at an earlier step) what stage 1 found. Each replays only the chunks
@@ -319,7 +320,7 @@ class _Search:
 
     def first_pass(self, t_start, X, own) -> np.ndarray:
         """Block end values and bounds of every row; every step of the dense rows (returned,
-        (n_dense, own))."""
+        time-major (own, n_dense))."""
         run, maps = self.run, self.maps
         env.column_abs_max(X, self.xmax)
         bi0, bi1 = self._blocks_in(t_start, X.shape[0])
@@ -330,16 +331,16 @@ class _Search:
         res = np.empty((bi1 - bi0, X.shape[1]))
         env.chord_residuals(X, bounds, res)
         self.D1[bi0:bi1] = res @ maps.absA.T
-        Yd = np.ascontiguousarray((X[:own] @ self.A_dense.T).T)
+        Yd = X[:own] @ self.A_dense.T              # time-major (own, n_dense)
         if self.lag:
             lag_level1(bi0, bi1, self.ends, run.live_ptr, run.live, run.z_ptr, run.Z, run.E,
                        run.tail, maps.BT, maps.absBT, self.E1, self.D1)
             lag_outputs(self.BT_dense, run.indptr, run.spos, run.data, run.E, run.b0, run.b1,
                         self.lag_state, t_start, Yd)
-        if Yd.shape[0]:
-            np.maximum(self.dense_max, Yd.max(axis=1), out=self.dense_max)
-            np.minimum(self.dense_min, Yd.min(axis=1), out=self.dense_min)
-            self.dense_ext.update(t_start, Yd)
+        if Yd.shape[1]:
+            np.maximum(self.dense_max, Yd.max(axis=0), out=self.dense_max)
+            np.minimum(self.dense_min, Yd.min(axis=0), out=self.dense_min)
+            self.dense_ext.update(t_start, Yd.T)
         return Yd
 
     def _prepare(self) -> None:
