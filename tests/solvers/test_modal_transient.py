@@ -295,3 +295,22 @@ def test_straight_beam_example_equals_the_reference():
     new = ms.run_recorded(F, setup.outputs.recorder(F.shape[1], setup.readouts))
     ref = reference_run(ms, F, setup.outputs.recorder(F.shape[1], setup.readouts))
     _assert_same(new, ref)
+
+
+def test_time_major_running_extremes_equal_the_row_major_ones():
+    """:meth:`_RunningExtremes.update_steps` (time-major chunks, compiled) keeps the same
+    envelopes, first steps and companion values as :meth:`update` (numpy's argmax /
+    argmin), ties (a constant row) and NaN rows (as numpy: the first NaN) included."""
+    from bridgedyn.solvers.recorder import _RunningExtremes
+
+    rng = np.random.default_rng(5)
+    Y = rng.normal(size=(700, 13))
+    Y[100:, 3], Y[0, 5], Y[:, 7] = np.nan, np.nan, 1.0
+    comp = rng.integers(0, 13, 13)
+    a, b = _RunningExtremes(13, comp), _RunningExtremes(13, comp)
+    for k in range(3):
+        Z = Y + 0.3 * k * rng.normal(size=Y.shape)
+        a.update(k * 700, Z.T)
+        b.update_steps(k * 700, Z)
+    for x, y in zip(a.result().__dict__.values(), b.result().__dict__.values(), strict=True):
+        np.testing.assert_array_equal(x, y)

@@ -340,7 +340,7 @@ class _Search:
         if Yd.shape[1]:
             np.maximum(self.dense_max, Yd.max(axis=0), out=self.dense_max)
             np.minimum(self.dense_min, Yd.min(axis=0), out=self.dense_min)
-            self.dense_ext.update(t_start, Yd.T)
+            self.dense_ext.update_steps(t_start, Yd)
         return Yd
 
     def _prepare(self) -> None:

@@ -28,6 +28,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numba as nb
 import numpy as np
 import scipy.sparse as sp
 
@@ -107,9 +108,43 @@ class _RunningExtremes:
             best[b], step[b] = v[b], start + j[b]
             comp[b] = Y[self.companions[b], j[b]]
 
+    def update_steps(self, start: int, Yt: np.ndarray) -> None:
+        """:meth:`update` with the chunk time-major, Yt (c, n) (the same result)."""
+        if Yt.shape[0] and Yt.shape[1]:
+            _fold_steps(Yt, start, self.companions, self.max, self.imax, self.at_max,
+                        self.min, self.imin, self.at_min)
+
     def result(self) -> Extremes:
         """The envelopes so far."""
         return Extremes(self.max, self.min, self.imax, self.imin, self.at_max, self.at_min)
+
+
+@nb.njit(cache=True)
+def _fold_steps(Yt, start, companions, mx, imx, at_mx, mn, imn, at_mn):
+    """:meth:`_RunningExtremes.update` on a time-major chunk, in memory order: each row's
+    first maximum and minimum of the chunk (NaN as numpy's argmax / argmin: the first NaN)
+    replace the running ones if strictly beyond them, with the companion's value there."""
+    c, n = Yt.shape
+    hi, lo = Yt[0].copy(), Yt[0].copy()
+    jh, jl = np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.int64)
+    nan = np.isnan(hi)
+    for t in range(1, c):
+        for r in range(n):
+            if nan[r]:
+                continue
+            y = Yt[t, r]
+            if np.isnan(y):
+                nan[r] = True
+                hi[r], lo[r], jh[r], jl[r] = y, y, t, t
+            elif y > hi[r]:
+                hi[r], jh[r] = y, t
+            elif y < lo[r]:
+                lo[r], jl[r] = y, t
+    for r in range(n):
+        if hi[r] > mx[r]:
+            mx[r], imx[r], at_mx[r] = hi[r], start + jh[r], Yt[jh[r], companions[r]]
+        if lo[r] < mn[r]:
+            mn[r], imn[r], at_mn[r] = lo[r], start + jl[r], Yt[jl[r], companions[r]]
 
 
 class SecondDifference:
