@@ -106,7 +106,7 @@ def _assert_same(new, ref, tol=TOL, rates=True):
 def problem():
     K, M = _system()
     md = modal(K, M, 14)
-    n_t = 3100                              # 48 first-level blocks, a short last one
+    n_t = 3100                              # 96 first-level blocks, a short last one
     return K, M, md, _moving_load(K.shape[0], n_t), n_t
 
 

@@ -44,11 +44,12 @@ CHUNK_ALIGN = 256
 
 #: Block lengths of the envelope search [steps] for the fixed outputs and for the
 #: accelerations (rougher in time: shorter blocks), see :data:`envelope.LEVELS`. A cost
-#: choice measured on the paper case at 80 km/h (15 Dec 2026, one BLAS thread): first-level
-#: blocks of 64 steps rather than 256 prune more in the dense products of the first pass
-#: (every mode: refinement 0.82 -> 0.44 s; 60 modes: the same), acceleration blocks of
+#: choice measured on the paper case at 80 km/h (15 Dec 2026, one BLAS thread, the machine
+#: shared): short first-level blocks prune more in the dense products of the first pass
+#: (every mode, search of the fixed outputs: blocks 256, 64, 16, 4: 1.13 s; 64, 16, 4:
+#: 0.85-0.98 s; 32, 8: 0.67-0.73 s; 60 modes: within the noise), acceleration blocks of
 #: 16, 4, 1 rather than 32, 8, 2 (every mode: 0.50 -> 0.25 s).
-OUTPUT_LEVELS = (64, 16, 4)
+OUTPUT_LEVELS = (32, 8)
 RATE_LEVELS = (16, 4, 1)
 
 #: Largest memory [bytes] of the kept states (q and q'' of every step) before the second
