@@ -52,8 +52,8 @@ CHUNK_ALIGN = 256
 OUTPUT_LEVELS = (32, 8)
 RATE_LEVELS = (16, 4, 1)
 
-#: Largest memory [bytes] of the kept states (q and q'' of every step) before the second
-#: pass recomputes them instead.
+#: Largest memory [bytes] of the kept states (q and q'' of every step) before the
+#: refinement passes recompute them instead (from each chunk's starting state).
 KEEP_BYTES = 256 * 2 ** 20
 
 
