@@ -48,6 +48,81 @@ def chord_residuals(X, bounds, out):
         _residual(X, bounds[k], bounds[k + 1], out[k])
 
 
+@nb.njit(cache=True)
+def block_bounds(E1, D1, tol, dense, ub):
+    """Each block's bound of every row, sense-signed (n_b, n_rows, 2):
+    ``max(E1[b], E1[b + 1]) + D1[b] + tol`` and ``−(min(E1[b], E1[b + 1]) − D1[b] − tol)``
+    from the values at the block ends E1 (n_b + 1, n_rows) and the chord bounds D1
+    (n_b, n_rows); −inf for the ``dense`` rows (evaluated at every step)."""
+    n_b, n_rows = D1.shape
+    for b in range(n_b):
+        for r in range(n_rows):
+            if dense[r]:
+                ub[b, r, 0] = -np.inf
+                ub[b, r, 1] = -np.inf
+            else:
+                e0, e1 = E1[b, r], E1[b + 1, r]
+                ub[b, r, 0] = max(e0, e1) + D1[b, r] + tol[r]
+                ub[b, r, 1] = -(min(e0, e1) - D1[b, r] - tol[r])
+
+
+@nb.njit(cache=True)
+def best_blocks(ub):
+    """The block of the largest bound of each (row, sense) (the first of equal ones)."""
+    n_b, n_rows = ub.shape[0], ub.shape[1]
+    first = np.zeros((n_rows, 2), dtype=np.int64)
+    top = ub[0].copy()
+    for b in range(1, n_b):               # in memory order
+        for r in range(n_rows):
+            for s in range(2):
+                if ub[b, r, s] > top[r, s]:
+                    top[r, s] = ub[b, r, s]
+                    first[r, s] = b
+    return first
+
+
+@nb.njit(cache=True)
+def select_pairs(ub, thr, first, stage):
+    """The (row, sense) pairs to refine in each block, in block order, then row, sense:
+    stage 1 the block ``first`` of each pair whose bound is finite; stage 2 every other
+    block whose bound reaches ``thr`` (n_rows, 2). Returns (pairs (p, 2), ptr (n_b + 1))."""
+    n_b, n_rows = ub.shape[0], ub.shape[1]
+    count = np.zeros(n_b + 1, dtype=np.int64)
+    for pass_ in range(2):
+        if pass_ == 1:
+            for b in range(n_b):
+                count[b + 1] += count[b]
+            pairs = np.empty((count[n_b], 2), dtype=np.int64)
+            fill = count[:n_b].copy()
+        for b in range(n_b if stage == 2 else 1):
+            for r in range(n_rows):
+                for s in range(2):
+                    if stage == 1:
+                        k = first[r, s]
+                        take = ub[k, r, s] > -np.inf
+                    else:
+                        k = b
+                        take = ub[b, r, s] >= thr[r, s] and first[r, s] != b
+                    if take:
+                        if pass_ == 0:
+                            count[k + 1] += 1
+                        else:
+                            pairs[fill[k], 0] = r
+                            pairs[fill[k], 1] = s
+                            fill[k] += 1
+    return pairs, count
+
+
+@nb.njit(cache=True)
+def column_abs_max(X, out):
+    """``out[j] = max(out[j], max_t |X[t, j]|)`` (no temporary of X's size)."""
+    for t in range(X.shape[0]):
+        for j in range(X.shape[1]):
+            v = abs(X[t, j])
+            if v > out[j]:
+                out[j] = v
+
+
 @nb.njit(cache=True, fastmath=FAST)
 def _dot(c, X, t):
     s = 0.0
@@ -97,7 +172,8 @@ def refine_block(X, t0, owned, levels, pairs, A, B, live, tail, y0, y1, bound, t
     found so far (sense-signed), updated when this block beats them (ties: the earlier
     step); comp: the companion row of each row. ``owned``: the steps 0 .. owned − 1 of
     the block are its own (its last step is the next block's first). The sub-blocks'
-    chord residuals are computed when first needed and shared by every pair.
+    chord residuals are computed when first needed and shared by every pair; a row's
+    values and sub-block bounds are shared by its two senses (consecutive pairs).
     """
     n = X.shape[0] - 1
     nc = X.shape[1]
@@ -108,6 +184,8 @@ def refine_block(X, t0, owned, levels, pairs, A, B, live, tail, y0, y1, bound, t
         res_off[lev + 1] = res_off[lev] + (n + levels[lev] - 1) // levels[lev]
     res = np.empty((max(res_off[n_lev], 1), nc))
     have = np.zeros(max(res_off[n_lev], 1), dtype=np.bool_)
+    rho_of = np.empty(max(res_off[n_lev], 1))            # |c| · residual, of the row
+    rho_gen = np.zeros(max(res_off[n_lev], 1), dtype=np.int64)
     c = np.empty(nc)
     ac = np.empty(nc)
     cc = np.empty(nc)
@@ -122,23 +200,26 @@ def refine_block(X, t0, owned, levels, pairs, A, B, live, tail, y0, y1, bound, t
     kid_b = np.empty(64, dtype=np.int64)
     kid_ub = np.empty(64)
     gen = 0
+    r_prev = -1
     for p in range(pairs.shape[0]):
         r, s = pairs[p, 0], pairs[p, 1]
         sense = 1.0 if s == 0 else -1.0
-        _coefficients(r, sense, A, B, live, tail, c)
-        for j in range(nc):
-            ac[j] = abs(c[j])
+        if r != r_prev:             # yv: the row's values (unsigned), kept for its other sense
+            _coefficients(r, 1.0, A, B, live, tail, c)
+            for j in range(nc):
+                ac[j] = abs(c[j])
+            gen += 1
+            yv[0] = y0[r]
+            seen[0] = gen
+            yv[n] = y1[r]
+            seen[n] = gen
+            r_prev = r
         thr = bound[r, s]
         if step[r, s] >= 0 and best[r, s] > thr:
             thr = best[r, s]
-        gen += 1
-        yv[0] = sense * y0[r]
-        seen[0] = gen
-        yv[n] = sense * y1[r]
-        seen[n] = gen
-        bb_v, bb_t = yv[0], 0
-        if owned > n and n > 0 and yv[n] > bb_v:
-            bb_v, bb_t = yv[n], n
+        bb_v, bb_t = sense * yv[0], 0
+        if owned > n and n > 0 and sense * yv[n] > bb_v:
+            bb_v, bb_t = sense * yv[n], n
         st_lev[0], st_a[0], st_b[0], st_ub[0] = 0, 0, n, np.inf
         top = 1
         while top > 0:
@@ -150,11 +231,11 @@ def refine_block(X, t0, owned, levels, pairs, A, B, live, tail, y0, y1, bound, t
             if lev == n_lev - 1:                  # the finest level: every step
                 for t in range(a + 1, b):
                     if seen[t] != gen:
-                        v = _dot(c, X, t)
-                        yv[t] = v
+                        yv[t] = _dot(c, X, t)
                         seen[t] = gen
-                        if v > bb_v or (v == bb_v and t < bb_t):
-                            bb_v, bb_t = v, t
+                    v = sense * yv[t]
+                    if v > bb_v or (v == bb_v and t < bb_t):
+                        bb_v, bb_t = v, t
                 continue
             size = levels[lev + 1]
             nk = 0
@@ -163,21 +244,24 @@ def refine_block(X, t0, owned, levels, pairs, A, B, live, tail, y0, y1, bound, t
                 kb = min(ka + size, n)
                 for t in (ka, kb):
                     if seen[t] != gen:
-                        v = _dot(c, X, t)
-                        yv[t] = v
+                        yv[t] = _dot(c, X, t)
                         seen[t] = gen
-                        if t < owned and (v > bb_v or (v == bb_v and t < bb_t)):
-                            bb_v, bb_t = v, t
+                    v = sense * yv[t]
+                    if t < owned and (v > bb_v or (v == bb_v and t < bb_t)):
+                        bb_v, bb_t = v, t
                 kid_a[nk], kid_b[nk] = ka, kb
                 if kb - ka > 1:
                     row = res_off[lev + 1] + k
-                    if not have[row]:
-                        _residual(X, ka, kb, res[row])
-                        have[row] = True
-                    rho = 0.0
-                    for j in range(nc):
-                        rho += ac[j] * res[row, j]
-                    kid_ub[nk] = max(yv[ka], yv[kb]) + rho + tol[r]
+                    if rho_gen[row] != gen:
+                        if not have[row]:
+                            _residual(X, ka, kb, res[row])
+                            have[row] = True
+                        rho = 0.0
+                        for j in range(nc):
+                            rho += ac[j] * res[row, j]
+                        rho_of[row] = rho
+                        rho_gen[row] = gen
+                    kid_ub[nk] = max(sense * yv[ka], sense * yv[kb]) + rho_of[row] + tol[r]
                 else:
                     kid_ub[nk] = -np.inf
                 nk += 1
