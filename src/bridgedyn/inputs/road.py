@@ -20,6 +20,7 @@ from bridgedyn.road.iri import (
     LEAD_IN,
     MAX_ROAD_IRI,
     calibrate_to_iri,
+    calibrated_profile,
     check_road_iri,
     iri_of_profile,
 )
@@ -264,7 +265,11 @@ class RoadInput(Frozen):
             raise InputError("length", length, "must be finite and > 0 m")
         if self.profile_csv is not None:
             return self._measured(x_start, length)
-        psd = self.target_psd(length=length, rng=rng, x_start=x_start)
+        psd = self.build_psd()
+        if psd is not None and self.iri_m_per_km is not None:
+            # Drawn once and scaled (what target_psd's PSD gives with the same rng).
+            return calibrated_profile(psd, self.iri_m_per_km, length=length, rng=rng,
+                                      x_start=x_start, **self._synthesis())[1]
         if psd is None:
             n_x = int(np.ceil(length / self.dx - 1e-9)) + 1
             x = x_start + self.dx * np.arange(n_x)

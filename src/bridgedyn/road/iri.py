@@ -181,14 +181,59 @@ def expected_iri(psd: RoadPSD, n_min: float, n_max: float, n_points: int = 20001
     return 1000.0 * float(np.sqrt(2.0 / np.pi * var))
 
 
+def calibrated_profile(psd: RoadPSD, target_iri: float, *, length: float,
+                       rng: np.random.Generator | int, x_start: float = 0.0, track: int = 0,
+                       **synthesis) -> tuple[RoadPSD, RoadProfile, float]:
+    """The profile of a PSD scaled to a target IRI, drawn once.
+
+    The IRI is linear in the profile amplitude (the Golden Car is linear and the
+    rectified slope homogeneous), and the synthesised profile is linear in the amplitudes
+    sqrt(G): the profile of ``psd.scaled(f)`` is that of ``psd`` times sqrt(f) with the
+    same random numbers. So the profile is synthesised once, its IRI measured, and it is
+    scaled by sqrt(f) with f = (target / IRI)²: the same profile as synthesising the
+    scaled PSD, to round-off (tests/road/test_road_iri.py), and its IRI is checked.
+
+    Parameters
+    ----------
+    psd : RoadPSD
+        Spectrum to scale.
+    target_iri : float
+        IRI asked for [m/km], > 0.
+    length, x_start, rng, **synthesis
+        Passed to :func:`synthesize` (dx, n_terms, wavelength_min/max, tracks, jitter); a
+        Generator ``rng`` is advanced as by one synthesis.
+    track : int
+        Track whose IRI is matched.
+
+    Returns
+    -------
+    scaled_psd : RoadPSD
+    profile : RoadProfile
+        What ``synthesize(scaled_psd, ...)`` gives with the same ``rng``.
+    achieved_iri : float
+        IRI [m/km] of ``profile``.
+    """
+    if not (np.isfinite(target_iri) and target_iri > 0.0):
+        raise InputError("iri_m_per_km", target_iri, "a target IRI must be finite and > 0 m/km")
+    drawn = synthesize(psd, length=length, x_start=x_start, rng=rng, **synthesis)
+    first = iri_of_profile(drawn, track)
+    if first <= 0.0:
+        raise InputError("psd", psd.describe(), "gives a flat profile; it cannot be scaled")
+    factor = (target_iri / first) ** 2
+    scaled = psd.scaled(factor)
+    # synthesize's source starts with the PSD's description: name the scaled one.
+    profile = RoadProfile(drawn.x, np.sqrt(factor) * drawn.elevation,
+                          scaled.describe() + drawn.source.removeprefix(psd.describe()))
+    return scaled, profile, iri_of_profile(profile, track)
+
+
 def calibrate_to_iri(psd: RoadPSD, target_iri: float, *, length: float,
                      rng: np.random.Generator | int, x_start: float = 0.0, track: int = 0,
-                     max_iter: int = 3, **synthesis) -> tuple[RoadPSD, float]:
+                     **synthesis) -> tuple[RoadPSD, float]:
     """Scale a PSD so the profile generated with the same random numbers has a target IRI.
 
-    The IRI is linear in the profile amplitude, hence proportional to the square root of
-    the PSD scale: the factor (target / IRI)² is applied and checked by regenerating
-    (a fixed-point step; one step is exact up to round-off, ``max_iter`` bounds it).
+    The IRI is proportional to the square root of the PSD scale: the factor
+    (target / IRI)² of the profile drawn with ``psd`` (:func:`calibrated_profile`).
 
     Parameters
     ----------
@@ -199,9 +244,9 @@ def calibrate_to_iri(psd: RoadPSD, target_iri: float, *, length: float,
     length, x_start, **synthesis
         Passed to :func:`synthesize` (dx, n_terms, wavelength_min/max, tracks, jitter).
     rng : numpy.random.Generator or int
-        Seed or generator of the profile. A generator is not advanced: each trial uses a
-        copy of its state, so ``synthesize(scaled, ..., rng=rng)`` afterwards gives the
-        calibrated profile.
+        Seed or generator of the profile. A generator is not advanced: the calibration
+        uses a copy of its state, so ``synthesize(scaled, ..., rng=rng)`` afterwards gives
+        the calibrated profile.
     track : int
         Track whose IRI is matched.
 
@@ -211,37 +256,17 @@ def calibrate_to_iri(psd: RoadPSD, target_iri: float, *, length: float,
     achieved_iri : float
         IRI [m/km] of the profile generated with ``scaled_psd`` and the same random numbers.
     """
-    if not (np.isfinite(target_iri) and target_iri > 0.0):
-        raise InputError("iri_m_per_km", target_iri, "a target IRI must be finite and > 0 m/km")
     if isinstance(rng, np.random.Generator):
-        state = rng.bit_generator.state
-
-        def fresh() -> np.random.Generator:
-            g = np.random.Generator(type(rng.bit_generator)())
-            g.bit_generator.state = state
-            return g
+        copy = np.random.Generator(type(rng.bit_generator)())
+        copy.bit_generator.state = rng.bit_generator.state
     else:
         as_generator(rng)  # validate the seed
-
-        def fresh() -> np.random.Generator:
-            return np.random.default_rng(int(rng))
-
-    current, factor = psd, 1.0
-    achieved = float("nan")
-    for _ in range(max(1, max_iter)):
-        prof = synthesize(current, length=length, x_start=x_start, rng=fresh(), **synthesis)
-        achieved = iri_of_profile(prof, track)
-        if achieved <= 0.0:
-            raise InputError("psd", psd.describe(), "gives a flat profile; it cannot be scaled")
-        if abs(achieved - target_iri) <= 1e-9 * target_iri:
-            break
-        factor *= (target_iri / achieved) ** 2
-        current = psd.scaled(factor)
-    else:
-        prof = synthesize(current, length=length, x_start=x_start, rng=fresh(), **synthesis)
-        achieved = iri_of_profile(prof, track)
-    return current, achieved
+        copy = int(rng)
+    scaled, _, achieved = calibrated_profile(psd, target_iri, length=length, rng=copy,
+                                             x_start=x_start, track=track, **synthesis)
+    return scaled, achieved
 
 
-__all__ = ["BASE_LENGTH", "LEAD_IN", "SPEED", "calibrate_to_iri", "expected_iri",
-           "golden_car_gain", "iri", "iri_of_profile", "rectified_slope", "sine_iri"]
+__all__ = ["BASE_LENGTH", "LEAD_IN", "SPEED", "calibrate_to_iri", "calibrated_profile",
+           "expected_iri", "golden_car_gain", "iri", "iri_of_profile", "rectified_slope",
+           "sine_iri"]

@@ -10,7 +10,9 @@ The frequencies are the midpoints of N equal cells of the band
 [1/wavelength_max, 1/wavelength_min], :math:`\Delta n = (n_{max}-n_{min})/N` as in
 Yang & Lin (paper, section 2.3); with ``jitter=True`` each frequency is drawn uniformly
 inside its cell, which removes the exact periodicity 1/Δn of the midpoint series.
-The phases are uniform in [0, 2π) from the given generator.
+The midpoint series is summed by a chirp-z transform (:mod:`bridgedyn.road.chirp`), the
+jittered one by blocks of complex products. The phases are uniform in [0, 2π) from the
+given generator.
 
 Two wheel tracks are either identical (the paper's choice) or partly correlated
 through the isotropic-surface coherence of Kamash & Robson (1978) (see :class:`Coherence`).
@@ -27,6 +29,7 @@ from scipy.special import gamma as gamma_fn
 from scipy.special import kv
 
 from bridgedyn.errors import InputError
+from bridgedyn.road.chirp import uniform_sum
 from bridgedyn.road.psd import RoadPSD
 
 #: Memory budget of one block of complex exponentials during synthesis [bytes].
@@ -198,7 +201,8 @@ class Coherence:
 
 def _sum_of_cosines(coef: np.ndarray, freq: np.ndarray, x0: float, dx: float, n_x: int,
                     ) -> np.ndarray:
-    """Re Σ_k coef[t, k] exp(i 2π freq_k x_j) at x_j = x0 + j dx, shape (n_tracks, n_x).
+    """Re Σ_k coef[t, k] exp(i 2π freq_k x_j) at x_j = x0 + j dx, shape (n_tracks, n_x),
+    for any frequencies (the jittered ones; midpoint frequencies: :func:`uniform_sum`).
 
     The stations are split as j = p Q + q, so exp(i2πn(x0 + pQdx + q dx)) factors into a
     (P x N) and an (N x Q) matrix and the sum becomes one matrix product per block of
@@ -299,7 +303,10 @@ def synthesize(psd: RoadPSD, *, length: float, rng: np.random.Generator | int,
         coef = left[None, :]
         how = "identical tracks"
     n_x = int(np.ceil(length / dx - 1e-9)) + 1
-    z = _sum_of_cosines(coef, n_k, x_start, dx, n_x)
+    if jitter:
+        z = _sum_of_cosines(coef, n_k, x_start, dx, n_x)
+    else:       # midpoint frequencies n_k = n_k[0] + k dn: one chirp-z transform
+        z = uniform_sum(coef, n_k[0], dn, x_start, dx, n_x)
     if z.shape[0] == 1:
         z = np.vstack([z, z])
     x = x_start + dx * np.arange(n_x)
