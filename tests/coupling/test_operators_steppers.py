@@ -34,6 +34,26 @@ def test_off_deck_stations_give_no_load():
     assert op.active.tolist() == [False, True, False]
 
 
+@pytest.mark.parametrize("mode", ["node", "consistent"])
+def test_off_deck_steps_keep_the_deck_end_rows(mode):
+    """Steps off the deck get zero weights but the rows of the nearer deck end, exactly
+    those a station at the end has (so a run's loaded DOFs do not depend on its run-up);
+    the steps on the deck are the operators at those stations alone (to the last bit), and
+    a path entirely off the deck gives an all-zero operator."""
+    b = beam(10.0)
+    ops = DeckOperators(b)
+    s = np.array([-3.0, -0.5, 0.0, 2.5, 10.0, 10.5, 12.0])
+    op = ops.at(s, mode)
+    ends = ops.at(np.array([0.0, 0.0, 10.0, 10.0]), mode)
+    assert np.array_equal(op.rows[[0, 1, 5, 6]], ends.rows)
+    assert np.all(op.weights[[0, 1, 5, 6]] == 0.0)
+    alone = ops.at(s[2:5], mode)
+    assert np.array_equal(op.weights[2:5], alone.weights)
+    off = ops.at(np.array([-2.0, 11.0]), mode)
+    assert off.weights.shape[0] == 2 and np.all(off.weights == 0.0)
+    assert not off.active.any()
+
+
 def test_vehicle_filter_equals_rigid_deck_response():
     """The filter form of the vehicle's Newmark run is rigid_deck_response to round-off
     (1e-9 of the dynamic contact force), from the same static start on a rough road."""

@@ -247,27 +247,35 @@ class DeckOperators:
         s_all = np.asarray(stations, dtype=float).ravel()
         active = (s_all >= 0.0) & (s_all <= b.deck_length)
         s = np.clip(s_all, 0.0, b.deck_length)
-        R = b.alignment.frame(s)                                # (n, 3, 3), deck frame rows
+        # The rows of every step (those off the deck: of the nearer deck end, zero weights,
+        # so that the loaded DOFs are the same whatever the run-up), the weights only of
+        # the steps on the deck (a quarter of a run's steps are on the approach or after).
+        on = np.flatnonzero(active)
+        R = b.alignment.frame(s[on])                            # (n_on, 3, 3), deck frame rows
         if mode == "node":
             idx = self.nearest_node(s)
             blk = self._node_blocks
             k = int(blk.n_cols[idx].max())
             rows = blk.cols[idx, :k]
             # free load = Tbᵀ (global [F, M] at the node) = Tbᵀ diag(Rᵀ, Rᵀ) g
-            W = node_weights(idx, blk.dense, R, k)
+            W_on = node_weights(idx[on], blk.dense, R, k)
         elif mode == "consistent":
             j, a = self.element_under(s)
             blk = self._element_blocks
             k = int(blk.n_cols[j].max())
             rows = blk.cols[j, :k]
-            els = b.deck_elements[j]
+            j, a = j[on], a[on]
             # free = Tbᵀ Λᵀ Nᵀ diag(λ Rᵀ, λ Rᵀ) g   (N: the element's shape functions)
-            L = b.frame.lengths[els]
-            W = consistent_weights(j, shape_matrix(a / L, 1.0), L, *_SHAPE_NONZERO,
-                                   self._element_loads, self._element_rotations, R, k)
+            L = b.frame.lengths[b.deck_elements[j]]
+            W_on = consistent_weights(j, shape_matrix(a / L, 1.0), L, *_SHAPE_NONZERO,
+                                      self._element_loads, self._element_rotations, R, k)
         else:
             raise InputError("load_mode", mode, "'node' or 'consistent' (or 'wheels' for a run)")
-        W[~active] = 0.0
+        if on.size == s.size:
+            W = W_on
+        else:
+            W = np.zeros((s.size, k, 6))
+            W[on] = W_on
         return StepOperator(rows=rows, weights=W, n_free=self.n_free, active=active)
 
     def geometry(self, stations) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
