@@ -59,8 +59,9 @@ def consistent_weights(j: np.ndarray, N: np.ndarray, L: np.ndarray, nz_r: np.nda
         translation are scaled by L, where a translation drives a rotation by 1 / L.
     nz_r, nz_i : int64 (n_nz,)
         Rows and columns of the entries of N that can be non-zero.
-    E : float64 (n_el, k_all, 12)
-        ``Tbᵀ Λᵀ`` of each element: local consistent loads -> free DOFs.
+    E : float64 (n_el, 12, k_all)
+        ``(Tbᵀ Λᵀ)ᵀ`` of each element: local consistent loads -> free DOFs (free DOFs last:
+        the inner loops run along contiguous memory).
     lam : float64 (n_el, 3, 3)
         Element direction cosines (rows = local axes).
     R : float64 (n, 3, 3)
@@ -70,8 +71,16 @@ def consistent_weights(j: np.ndarray, N: np.ndarray, L: np.ndarray, nz_r: np.nda
     """
     n = j.size
     W = np.zeros((n, k, 6))
-    EN = np.zeros((k, 6))
+    EN = np.zeros((6, k))
     H = np.zeros((3, 3))
+    n_nz = nz_r.size
+    # How each non-zero of N scales with L (0: not, 1: times L, 2: over L), once.
+    kind = np.zeros(n_nz, dtype=np.int64)
+    for m in range(n_nz):
+        if nz_r[m] < 3 and nz_i[m] % 6 >= 3:
+            kind[m] = 1
+        elif nz_r[m] >= 3 and nz_i[m] % 6 < 3:
+            kind[m] = 2
     for t in range(n):
         e = j[t]
         for a in range(3):
@@ -81,20 +90,20 @@ def consistent_weights(j: np.ndarray, N: np.ndarray, L: np.ndarray, nz_r: np.nda
                     acc += lam[e, a, c] * R[t, b, c]
                 H[a, b] = acc
         EN[:, :] = 0.0
-        for m in range(nz_r.size):
+        for m in range(n_nz):
             r, i = nz_r[m], nz_i[m]
             v = N[t, r, i]
-            if r < 3 and i % 6 >= 3:
+            if kind[m] == 1:
                 v = v * L[t]
-            elif r >= 3 and i % 6 < 3:
+            elif kind[m] == 2:
                 v = v / L[t]
             for c in range(k):
-                EN[c, r] += E[e, c, i] * v
+                EN[r, c] += E[e, i, c] * v
         for c in range(k):
             for h in (0, 3):
                 for d in range(3):
                     acc = 0.0
                     for a in range(3):
-                        acc += EN[c, h + a] * H[a, d]
+                        acc += EN[h + a, c] * H[a, d]
                     W[t, c, h + d] = acc
     return W

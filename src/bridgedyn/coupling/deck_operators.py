@@ -189,14 +189,16 @@ class DeckOperators:
 
     @cached_property
     def _element_loads(self) -> np.ndarray:
-        """Per deck element: free loads of its local end forces, (n_deck_el, k, 12):
-        Tbᵀ Λᵀ (consistent loads in local axes -> free DOFs)."""
+        """Per deck element: free loads of its local end forces, (n_deck_el, 12, k):
+        (Tbᵀ Λᵀ)ᵀ (consistent loads in local axes -> free DOFs), stored with the free DOFs
+        last so that the compiled kernel runs along them."""
         b = self.bridge
         lam = b.assembly.rotations[np.asarray(b.deck_elements, dtype=int)]     # (m, 3, 3)
         blk = self._element_blocks
         # Tbᵀ Λᵀ: (k, 12) with Λ = diag(λ, λ, λ, λ), one node-triple at a time.
         Tb = blk.dense.reshape(lam.shape[0], 4, 3, -1)
-        return np.einsum("mgic,mji->mcgj", Tb, lam).reshape(lam.shape[0], -1, 12)
+        E = np.einsum("mgic,mji->mcgj", Tb, lam).reshape(lam.shape[0], -1, 12)
+        return np.ascontiguousarray(np.transpose(E, (0, 2, 1)))
 
     def nearest_node(self, s: np.ndarray) -> np.ndarray:
         """Index into ``deck_nodes`` of the node carrying a "node" load at each station."""
