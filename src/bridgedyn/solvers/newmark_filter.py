@@ -69,8 +69,8 @@ class NewmarkFilter:
         """u, v, a (n, n_t) under the load f (n, n_t), from u0 at rest (v0 = 0)."""
         f = np.asarray(f, dtype=float)
         z0 = np.concatenate([np.asarray(u0, dtype=float), np.zeros(self.n)])
-        w = f[:, :-1].T @ self.B0.T + f[:, 1:].T @ self.B1.T           # (n_t - 1, 2n)
-        Z = np.ascontiguousarray(_recurrence(self.A, np.ascontiguousarray(w), z0).T)
+        w = self.B0 @ f[:, :-1] + self.B1 @ f[:, 1:]                   # (2n, n_t - 1)
+        Z = _recurrence(self.A, w, z0)
         u, v = Z[:self.n], Z[self.n:]
         a = self._Minv @ (f - self.C @ v - self.K @ u)
         return u, v, a
@@ -78,14 +78,19 @@ class NewmarkFilter:
 
 @numba.njit(cache=True)
 def _recurrence(A: np.ndarray, w: np.ndarray, z0: np.ndarray) -> np.ndarray:
-    """``z_{k+1} = A z_k + w_k`` from z0; w (n_t - 1, 2n) time-major, returns z (n_t, 2n)."""
-    n_t, m = w.shape[0] + 1, A.shape[0]
-    Z = np.empty((n_t, m))
-    Z[0] = z0
+    """``z_{k+1} = A z_k + w_k`` from z0; w (2n, n_t - 1), returns z (2n, n_t), the rows
+    ready to use (no transposed copy)."""
+    m, n_t = A.shape[0], w.shape[1] + 1
+    Z = np.empty((m, n_t))
+    z = z0.copy()
+    nxt = np.empty(m)
+    Z[:, 0] = z
     for k in range(n_t - 1):
         for i in range(m):
-            acc = w[k, i]
+            acc = w[i, k]
             for j in range(m):
-                acc += A[i, j] * Z[k, j]
-            Z[k + 1, i] = acc
+                acc += A[i, j] * z[j]
+            nxt[i] = acc
+        z[:] = nxt
+        Z[:, k + 1] = nxt
     return Z
