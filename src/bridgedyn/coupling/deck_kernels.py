@@ -14,47 +14,50 @@ import numpy as np
 
 
 @numba.njit(cache=True)
-def node_weights(idx: np.ndarray, Tb: np.ndarray, R: np.ndarray, k: int) -> np.ndarray:
-    """Weights (n, k, 6) of a "node" load: ``Tbᵀ diag(Rᵀ, Rᵀ)`` at each step.
+def node_weights(on: np.ndarray, idx: np.ndarray, Tb: np.ndarray, R: np.ndarray,
+                 W: np.ndarray) -> None:
+    """Weights of a "node" load, ``Tbᵀ diag(Rᵀ, Rᵀ)``, into the steps ``on`` of W.
 
     Parameters
     ----------
-    idx : int64 (n,)
-        Deck node (row of ``Tb``) carrying each step's load.
+    on : int64 (m,)
+        The steps computed (the others of W are left as they are: zero).
+    idx : int64 (m,)
+        Deck node (row of ``Tb``) carrying each of those steps' load.
     Tb : float64 (n_nodes, 6, k_all)
         T's block from each node's six global DOFs to its free DOFs.
-    R : float64 (n, 3, 3)
-        Deck frame of each step (rows e_x, e_y, e_z).
-    k : int
-        Free DOFs kept per step (<= k_all).
+    R : float64 (m, 3, 3)
+        Deck frame of each of those steps (rows e_x, e_y, e_z).
+    W : float64 (n, k, 6)
+        The weights, k <= k_all free DOFs kept per step.
     """
-    n = idx.size
-    W = np.zeros((n, k, 6))
-    for t in range(n):
-        nd = idx[t]
+    k = W.shape[1]
+    for s in range(on.size):
+        t, nd = on[s], idx[s]
         for c in range(k):
             for h in (0, 3):
                 for d in range(3):
                     acc = 0.0
                     for i in range(3):
-                        acc += Tb[nd, h + i, c] * R[t, d, i]
+                        acc += Tb[nd, h + i, c] * R[s, d, i]
                     W[t, c, h + d] = acc
-    return W
 
 
 @numba.njit(cache=True)
-def consistent_weights(j: np.ndarray, N: np.ndarray, L: np.ndarray, nz_r: np.ndarray,
-                       nz_i: np.ndarray, E: np.ndarray, lam: np.ndarray, R: np.ndarray,
-                       k: int) -> np.ndarray:
-    """Weights (n, k, 6) of a "consistent" load: ``E Nᵀ diag(λ Rᵀ, λ Rᵀ)`` at each step.
+def consistent_weights(on: np.ndarray, j: np.ndarray, N: np.ndarray, L: np.ndarray,
+                       nz_r: np.ndarray, nz_i: np.ndarray, E: np.ndarray, lam: np.ndarray,
+                       R: np.ndarray, W: np.ndarray) -> None:
+    """Weights of a "consistent" load, ``E Nᵀ diag(λ Rᵀ, λ Rᵀ)``, into the steps ``on`` of W.
 
     Parameters
     ----------
-    j : int64 (n,)
-        Deck element (row of ``E`` and ``lam``) under each step.
-    N : float64 (n, 6, 12)
+    on : int64 (m,)
+        The steps computed (the others of W are left as they are: zero).
+    j : int64 (m,)
+        Deck element (row of ``E`` and ``lam``) under each of those steps.
+    N : float64 (m, 6, 12)
         The shape functions of a unit-length element at each step's ``a / L``.
-    L : float64 (n,)
+    L : float64 (m,)
         Length of the element under each step [m]: N's entries where a rotation drives a
         translation are scaled by L, where a translation drives a rotation by 1 / L.
     nz_r, nz_i : int64 (n_nz,)
@@ -64,13 +67,12 @@ def consistent_weights(j: np.ndarray, N: np.ndarray, L: np.ndarray, nz_r: np.nda
         the inner loops run along contiguous memory).
     lam : float64 (n_el, 3, 3)
         Element direction cosines (rows = local axes).
-    R : float64 (n, 3, 3)
+    R : float64 (m, 3, 3)
         Deck frame of each step.
-    k : int
-        Free DOFs kept per step (<= k_all).
+    W : float64 (n, k, 6)
+        The weights, k <= k_all free DOFs kept per step.
     """
-    n = j.size
-    W = np.zeros((n, k, 6))
+    k = W.shape[1]
     EN = np.zeros((6, k))
     H = np.zeros((3, 3))
     n_nz = nz_r.size
@@ -81,22 +83,22 @@ def consistent_weights(j: np.ndarray, N: np.ndarray, L: np.ndarray, nz_r: np.nda
             kind[m] = 1
         elif nz_r[m] >= 3 and nz_i[m] % 6 < 3:
             kind[m] = 2
-    for t in range(n):
-        e = j[t]
+    for s in range(on.size):
+        t, e = on[s], j[s]
         for a in range(3):
             for b in range(3):
                 acc = 0.0
                 for c in range(3):
-                    acc += lam[e, a, c] * R[t, b, c]
+                    acc += lam[e, a, c] * R[s, b, c]
                 H[a, b] = acc
         EN[:, :] = 0.0
         for m in range(n_nz):
             r, i = nz_r[m], nz_i[m]
-            v = N[t, r, i]
+            v = N[s, r, i]
             if kind[m] == 1:
-                v = v * L[t]
+                v = v * L[s]
             elif kind[m] == 2:
-                v = v / L[t]
+                v = v / L[s]
             for c in range(k):
                 EN[r, c] += E[e, i, c] * v
         for c in range(k):
@@ -106,4 +108,3 @@ def consistent_weights(j: np.ndarray, N: np.ndarray, L: np.ndarray, nz_r: np.nda
                     for a in range(3):
                         acc += EN[h + a, c] * H[a, d]
                     W[t, c, h + d] = acc
-    return W

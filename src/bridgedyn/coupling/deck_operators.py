@@ -260,7 +260,8 @@ class DeckOperators:
             k = int(blk.n_cols[idx].max())
             rows = blk.cols[idx, :k]
             # free load = Tbᵀ (global [F, M] at the node) = Tbᵀ diag(Rᵀ, Rᵀ) g
-            W_on = node_weights(idx[on], blk.dense, R, k)
+            W = np.zeros((s.size, k, 6))
+            node_weights(on, idx[on], blk.dense, R, W)
         elif mode == "consistent":
             j, a = self.element_under(s)
             blk = self._element_blocks
@@ -269,15 +270,11 @@ class DeckOperators:
             j, a = j[on], a[on]
             # free = Tbᵀ Λᵀ Nᵀ diag(λ Rᵀ, λ Rᵀ) g   (N: the element's shape functions)
             L = b.frame.lengths[b.deck_elements[j]]
-            W_on = consistent_weights(j, shape_matrix(a / L, 1.0), L, *_SHAPE_NONZERO,
-                                      self._element_loads, self._element_rotations, R, k)
+            W = np.zeros((s.size, k, 6))
+            consistent_weights(on, j, shape_matrix(a / L, 1.0), L, *_SHAPE_NONZERO,
+                               self._element_loads, self._element_rotations, R, W)
         else:
             raise InputError("load_mode", mode, "'node' or 'consistent' (or 'wheels' for a run)")
-        if on.size == s.size:
-            W = W_on
-        else:
-            W = np.zeros((s.size, k, 6))
-            W[on] = W_on
         return StepOperator(rows=rows, weights=W, n_free=self.n_free, active=active)
 
     def geometry(self, stations) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
