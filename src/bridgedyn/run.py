@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from bridgedyn import __version__
+from bridgedyn.bridge.analysis import check_mechanisms
 from bridgedyn.coupling import PreparedBridge, VehicleEntry, method_runner
 from bridgedyn.errors import InputError
 from bridgedyn.inputs.bridge import ImportedBridgeInput
@@ -239,14 +240,22 @@ def prepare_bridge(scenario: Scenario) -> ScenarioBridge:
     """
     if scenario.bridge is None:
         raise InputError("bridge", None, "a run needs a [bridge] table (the bridge to cross)")
-    checked = check_scenario(scenario)        # the CLI's preflight: size, then mechanisms
+    # The CLI's preflight: size, then (below, on the run's own modes) mechanisms.
+    checked = check_scenario(scenario, mechanisms=False)
     n_table = max(6, min(scenario.analysis.n_modes, 12))
     if isinstance(scenario.bridge, ImportedBridgeInput):   # issue 15: modes or matrices
         prepared = _imported(scenario)
         return ScenarioBridge(bridge_key(scenario), None, prepared.modes(n_table), prepared)
     bridge = checked
     prepared = PreparedBridge(bridge)        # operators, modes, K factor, crawls: once
-    prepared.modes(max(n_table, scenario.analysis.n_modes))  # one eigensolution: the run's
+    # One eigensolution: the run's, which also shows a mechanism (a mode below MECHANISM_HZ);
+    # where it fails (round-off makes a free motion's eigenvalue negative), the check's own.
+    try:
+        run_modes = prepared.modes(max(n_table, scenario.analysis.n_modes))
+    except InputError:
+        check_mechanisms(bridge, "bridge")
+        raise
+    check_mechanisms(bridge, "bridge", run_modes)
     return ScenarioBridge(bridge_key(scenario), bridge, prepared.modes(n_table), prepared)
 
 

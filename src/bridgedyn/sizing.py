@@ -306,7 +306,7 @@ def check_profile_stations(length: float, dx: float, field: str = "--length",
     return int(n)
 
 
-def check_scenario(scenario, *, prefix: str = "bridge"):
+def check_scenario(scenario, *, prefix: str = "bridge", mechanisms: bool = True):
     """The checks before a run allocates anything big: its size and the bridge's mechanisms.
 
     Native bridge: the size from the input's DOF estimate (:func:`check_run_size`; the
@@ -318,6 +318,9 @@ def check_scenario(scenario, *, prefix: str = "bridge"):
     it), sized with its modes (or matrix rows) and deck length, and refused when its lowest
     frequency is below :data:`~bridgedyn.bridge.analysis.MECHANISM_HZ` (the first mode of a
     file or a script's eigen solve; the lowest eigenvalue of (K, M) of matrices).
+
+    ``mechanisms=False`` leaves a native bridge's mechanism check to the caller (a run checks
+    it on its own eigensolution: :func:`bridgedyn.run.prepare_bridge`).
 
     Returns
     -------
@@ -347,5 +350,6 @@ def check_scenario(scenario, *, prefix: str = "bridge"):
                          "(use longer elements)")
     bridge = b.build()
     check_run_size(scenario, n_dof=bridge.assembly.n_free, model=bridge)
-    check_mechanisms(bridge, prefix)
+    if mechanisms:
+        check_mechanisms(bridge, prefix)
     return bridge

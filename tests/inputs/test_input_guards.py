@@ -1,6 +1,7 @@
 """Bad files and values are one InputError naming the key, the value and what is allowed."""
 
 import copy
+import re
 
 import pytest
 from test_bridge_input import BASE, build
@@ -122,3 +123,48 @@ def test_a_longitudinally_free_deck_is_refused():
 @pytest.mark.parametrize("name", ["anhanguera-900", "straight-beam"])
 def test_the_shipped_examples_have_no_mechanism(name):
     check_mechanisms(load_scenario(name).bridge.build())
+
+
+def _mechanism(case: str) -> dict:
+    d = copy.deepcopy(BASE)
+    if case == "twist":
+        for b in d["bearings"]:
+            b.pop("rotation_x")
+    else:
+        d["bearings"][0]["type"] = "guided"
+    return d
+
+
+def test_mechanism_found_on_the_runs_own_modes():
+    """prepare_bridge checks mechanisms on the run's eigensolution (``modes=``, 12 modes
+    here) instead of a separate 3-mode solve: the same refusal, field and message (the
+    motion, its bearings) word for word but for the free motion's frequency, which is
+    round-off of the shift (e.g. 0.002 against 0.00074 Hz; both below MECHANISM_HZ)."""
+    bridge = validate(BridgeInput, _mechanism("twist"), "bridge").build()
+    with pytest.raises(InputError) as own:
+        check_mechanisms(bridge)
+    with pytest.raises(InputError) as run:
+        check_mechanisms(bridge, modes=bridge.modes(12))
+    assert (run.value.field, _no_hz(run.value)) == (own.value.field, _no_hz(own.value))
+
+
+@pytest.mark.parametrize("case", ["twist", "longitudinal"])
+def test_prepare_bridge_refuses_a_mechanism(case):
+    """A run's preparation refuses a mechanism with the mechanism check's error (but for the
+    round-off frequency of the free motion), also where the run's eigensolution itself
+    fails on it (the longitudinally free deck: a round-off negative eigenvalue)."""
+    from bridgedyn.run import prepare_bridge
+
+    data = load_scenario("straight-beam").model_dump(mode="json", exclude_none=True)
+    data["bridge"] = _mechanism(case)
+    bad = load_scenario(data)
+    with pytest.raises(InputError) as err:
+        prepare_bridge(bad)
+    with pytest.raises(InputError) as ref:
+        check_mechanisms(bad.bridge.build())
+    assert (err.value.field, _no_hz(err.value)) == (ref.value.field, _no_hz(ref.value))
+
+
+def _no_hz(err) -> str:
+    """The message with the free motion's (round-off) frequency blanked."""
+    return re.sub(r"lowest mode \S+ Hz", "lowest mode ? Hz", str(err))

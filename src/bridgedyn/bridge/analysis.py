@@ -345,12 +345,14 @@ def _lowest_eigenpairs(K, M, k: int) -> tuple[np.ndarray, np.ndarray]:
     return lam[order], phi[:, order]
 
 
-def check_mechanisms(bridge, prefix: str = "bridge") -> None:
+def check_mechanisms(bridge, prefix: str = "bridge", modes=None) -> None:
     """Refuse a bridge with a free (or nearly free) motion: a mode below :data:`MECHANISM_HZ`.
 
     One shift-invert solve for the three lowest modes (shifted below zero, so a
-    singular stiffness is no obstacle). Its error names the bearings whose free DOFs the
-    motion uses and the motion in the deck frame, e.g. "twist about the deck axis e_x".
+    singular stiffness is no obstacle), or the lowest of ``modes`` (``omega`` [rad/s],
+    ``phi`` over the free DOFs: the run's own eigensolution, so that a run solves once).
+    Its error names the bearings whose free DOFs the motion uses and the motion in the
+    deck frame, e.g. "twist about the deck axis e_x".
 
     Raises
     ------
@@ -361,7 +363,10 @@ def check_mechanisms(bridge, prefix: str = "bridge") -> None:
     n = a.n_free
     if n < 2:
         return
-    lam, phi = _lowest_eigenpairs(a.K, a.M, min(3, n - 1))
+    if modes is not None:
+        lam, phi = np.asarray(modes.omega) ** 2, np.asarray(modes.phi)
+    else:
+        lam, phi = _lowest_eigenpairs(a.K, a.M, min(3, n - 1))
     f0 = float(np.sqrt(max(lam[0], 0.0))) / (2.0 * np.pi)
     if not f0 >= MECHANISM_HZ:
         u = (a.T @ phi[:, 0]).reshape(-1, 6)
