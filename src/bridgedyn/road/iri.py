@@ -191,7 +191,7 @@ def calibrated_profile(psd: RoadPSD, target_iri: float, *, length: float,
     sqrt(G): the profile of ``psd.scaled(f)`` is that of ``psd`` times sqrt(f) with the
     same random numbers. So the profile is synthesised once, its IRI measured, and it is
     scaled by sqrt(f) with f = (target / IRI)²: the same profile as synthesising the
-    scaled PSD, to round-off (tests/road/test_road_iri.py), and its IRI is checked.
+    scaled PSD, to round-off (tests/road/test_road_chirp.py), and its IRI is checked.
 
     Parameters
     ----------
@@ -233,22 +233,10 @@ def calibrate_to_iri(psd: RoadPSD, target_iri: float, *, length: float,
     """Scale a PSD so the profile generated with the same random numbers has a target IRI.
 
     The IRI is proportional to the square root of the PSD scale: the factor
-    (target / IRI)² of the profile drawn with ``psd`` (:func:`calibrated_profile`).
-
-    Parameters
-    ----------
-    psd : RoadPSD
-        Spectrum to scale.
-    target_iri : float
-        IRI asked for [m/km], > 0.
-    length, x_start, **synthesis
-        Passed to :func:`synthesize` (dx, n_terms, wavelength_min/max, tracks, jitter).
-    rng : numpy.random.Generator or int
-        Seed or generator of the profile. A generator is not advanced: the calibration
-        uses a copy of its state, so ``synthesize(scaled, ..., rng=rng)`` afterwards gives
-        the calibrated profile.
-    track : int
-        Track whose IRI is matched.
+    (target / IRI)² of the profile drawn with ``psd`` (:func:`calibrated_profile`, whose
+    parameters these are). A Generator ``rng`` is not advanced: the calibration draws from a
+    copy of its state, so ``synthesize(scaled, ..., rng=rng)`` afterwards gives the
+    calibrated profile.
 
     Returns
     -------
