@@ -253,7 +253,7 @@ class DeckOperators:
         # so that the loaded DOFs are the same whatever the run-up), the weights only of
         # the steps on the deck (a quarter of a run's steps are on the approach or after).
         on = np.flatnonzero(active)
-        R = b.alignment.frame(s[on])                            # (n_on, 3, 3), deck frame rows
+        R = self._frames(s[on])                                 # (n_on, 3, 3), deck frame rows
         if mode == "node":
             idx = self.nearest_node(s)
             blk = self._node_blocks
@@ -276,6 +276,16 @@ class DeckOperators:
         else:
             raise InputError("load_mode", mode, "'node' or 'consistent' (or 'wheels' for a run)")
         return StepOperator(rows=rows, weights=W, n_free=self.n_free, active=active)
+
+    def _frames(self, s: np.ndarray) -> np.ndarray:
+        """The deck frames at stations ``s`` (``alignment.frame``), the last ones kept: a
+        placement asks for the load and the read-out operators at the same CM stations."""
+        last = self.__dict__.get("_last_frames")
+        if last is not None and last[0].shape == s.shape and np.array_equal(last[0], s):
+            return last[1]
+        R = self.bridge.alignment.frame(s)
+        self._last_frames = (s.copy(), R)
+        return R
 
     def geometry(self, stations) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Superelevation φ [rad], signed radius [m] and centroid depth y_s [m] at stations.
