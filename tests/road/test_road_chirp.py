@@ -86,3 +86,16 @@ def test_calibrated_profile_is_the_synthesis_of_the_scaled_psd():
     assert gen.bit_generator.state == state
     assert scaled2 == scaled
     assert achieved2 == achieved
+
+
+def test_blocks_of_stations_join_exactly(monkeypatch):
+    """A long road is summed in blocks of stations (bounded memory); each block carries the
+    exact phase of its offset, so the blocked sum equals the one-block sum to 1e-14 of the
+    largest value (here 2000 terms, 9000 stations in blocks of 2000)."""
+    import bridgedyn.road.chirp as chirp
+
+    n_k, dn, coef = _terms(2000, seed=9)
+    whole = uniform_sum(coef, n_k[0], dn, -250.0, 0.05, 9000)
+    monkeypatch.setattr(chirp, "_BLOCK_BYTES", 16 * 6 * 2 * 4000)
+    blocked = uniform_sum(coef, n_k[0], dn, -250.0, 0.05, 9000)
+    assert np.abs(blocked - whole).max() <= 1e-14 * np.abs(whole).max()

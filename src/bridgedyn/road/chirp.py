@@ -58,9 +58,18 @@ def cycles(m: np.ndarray, a: float, b: float) -> np.ndarray:
     return _frac(out)
 
 
+#: Memory budget of one block of stations [bytes]: the complex work arrays of a block
+#: (chirp, two FFT operands and their transforms) stay about this size.
+_BLOCK_BYTES = 32 * 2**20
+
+
 def uniform_sum(coef: np.ndarray, n0: float, dn: float, x0: float, dx: float,
                 n_x: int) -> np.ndarray:
     """Re Σ_k coef[t, k] exp(i 2π (n0 + k dn) x_j) at x_j = x0 + j dx, shape (n_tracks, n_x).
+
+    The stations are taken in blocks (memory bounded by :data:`_BLOCK_BYTES`), each one
+    chirp-z transform; a block starting at station j0 carries the exact phase of its
+    offset (``cycles`` of the integers k·j0), so the blocks join without round-off.
 
     Parameters
     ----------
@@ -74,21 +83,36 @@ def uniform_sum(coef: np.ndarray, n0: float, dn: float, x0: float, dx: float,
         Number of stations.
     """
     coef = np.atleast_2d(np.asarray(coef, dtype=complex))
-    n_terms = coef.shape[1]
+    n_tracks, n_terms = coef.shape
     k = np.arange(n_terms, dtype=float)
-    j = np.arange(n_x, dtype=float)
-    two_pi_i = 2j * np.pi
-    c = coef * np.exp(two_pi_i * cycles(k, dn, x0))                    # c_k e^{i2π k dn x0}
+    c = coef * np.exp(2j * np.pi * cycles(k, dn, x0))                  # c_k e^{i2π k dn x0}
+    block = max(n_terms, _BLOCK_BYTES // (16 * 6 * n_tracks) - n_terms)
+    out = np.empty((n_tracks, n_x))
+    for j0 in range(0, n_x, block):
+        m = min(block, n_x - j0)
+        # w^{j0 k}: the block's first station, exact for the integers k j0 (< 2**53).
+        shift = np.exp(2j * np.pi * cycles(k * j0, dn, dx)) if j0 else 1.0
+        y = _chirp_z(c * shift, dn, dx, m)
+        j = np.arange(j0, j0 + m, dtype=float)
+        # e^{i2π n0 x_j} = e^{i2π n0 x0} e^{i2π j n0 dx}
+        y *= np.exp(2j * np.pi * (cycles(np.ones(1), n0, x0) + cycles(j, n0, dx)))
+        out[:, j0:j0 + m] = y.real
+    return out
+
+
+def _chirp_z(c: np.ndarray, dn: float, dx: float, n_x: int) -> np.ndarray:
+    """Σ_k c[t, k] w^{jk}, w = e^{i2π dn dx}, j = 0 .. n_x - 1 (Bluestein), (n_tracks, n_x).
+
+    The chirp's phases dn dx m²/2 are reduced modulo a cycle by :func:`cycles` from dn and
+    dx themselves (their product rounded first would cost ~1e-11 of the result)."""
+    n_terms = c.shape[1]
     # Chirp w^{m²/2} for m = -(N-1) .. max(N, n_x) - 1 (m²/2 is exact in float64).
     m = np.arange(-(n_terms - 1), max(n_terms, n_x), dtype=float)
-    chirp = np.exp(two_pi_i * cycles(0.5 * m * m, dn, dx))
+    chirp = np.exp(2j * np.pi * cycles(0.5 * m * m, dn, dx))
     size = sfft.next_fast_len(n_terms + n_x - 1)
-    a = np.zeros((coef.shape[0], size), dtype=complex)
+    a = np.zeros((c.shape[0], size), dtype=complex)
     a[:, :n_terms] = c * chirp[n_terms - 1:2 * n_terms - 1]             # c_k w^{k²/2}
     b = np.zeros(size, dtype=complex)
     b[:n_terms + n_x - 1] = np.conj(chirp[:n_terms + n_x - 1])          # w^{-(j-k)²/2}
     y = sfft.ifft(sfft.fft(a, axis=-1) * sfft.fft(b), axis=-1)[:, n_terms - 1:n_terms - 1 + n_x]
-    y *= chirp[n_terms - 1:n_terms - 1 + n_x]                           # w^{j²/2}
-    # e^{i2π n0 x_j} = e^{i2π n0 x0} e^{i2π j n0 dx}
-    y *= np.exp(two_pi_i * (cycles(np.ones(1), n0, x0) + cycles(j, n0, dx)))
-    return y.real
+    return y * chirp[n_terms - 1:n_terms - 1 + n_x]                     # w^{j²/2}
