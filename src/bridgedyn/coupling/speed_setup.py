@@ -496,6 +496,7 @@ def road_under_wheels(profile, traffic: Traffic, approach: str
     notes = []
     lo, hi = float(profile.x[0]), float(profile.x[-1])
     for p, sl in zip(traffic.paths, traffic.wheel_slices, strict=True):
+        speed = p.sign * travel_state(p.on_grid(traffic.station[sl], None))[0]
         for w, row in enumerate(range(sl.start, sl.stop)):
             track = 0 if (p.wheel_y[w] >= 0.0 or profile.n_tracks == 1) else 1
             s = traffic.station[row]
@@ -506,7 +507,7 @@ def road_under_wheels(profile, traffic: Traffic, approach: str
                 weight, d_weight = approach_taper(s, p.deck_length, p.approach_length)
                 elev, slope = weight * elev, weight * slope + d_weight * elev
             r[row] = elev
-            rd[row] = p.sign * travel_state(p.on_grid(traffic.station[sl], None))[0] * slope
+            rd[row] = speed * slope
             # Only where the road matters: up to the exit (after it the vehicle is off the deck).
             used = x[:min(p.n_exit, x.size)]
             if approach == "rough" and np.any((used < lo) | (used > hi)):
