@@ -40,6 +40,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from bridgedyn.errors import InputError, require_positive
+from bridgedyn.road.profile import RoadProfile
 
 
 @dataclass(frozen=True)
@@ -186,19 +187,13 @@ def run_time_step(f_vehicle_max_hz: float, bridge, speed: float, wavelength_min:
 def profile_wavelength_min(profile) -> float:
     """Shortest wavelength that matters in a road profile [m].
 
-    The profile's own ``wavelength_min`` if it has one, else the wavelength
-    below which 1 % of the slope variance lies, from the Hann-windowed
-    periodogram of track 0 (the window keeps the leakage of the profile's
-    ends out of the short waves).
+    The profile's own ``wavelength_min`` if it has one, else the wavelength below which
+    1 % of the slope variance lies (:attr:`bridgedyn.road.RoadProfile.slope_wavelength_min`,
+    kept by the profile; any other object with ``x`` and ``elevation`` is read as one).
     """
     lam = getattr(profile, "wavelength_min", None)
     if lam is not None:
         return float(lam)
-    z = np.asarray(profile.elevation, dtype=float)[0]
-    dx = float(np.mean(np.diff(profile.x)))
-    n = np.fft.rfftfreq(z.size, dx)
-    slope_power = np.abs(np.fft.rfft((z - z.mean()) * np.hanning(z.size))) ** 2 * n ** 2
-    cum = np.cumsum(slope_power)
-    if not cum[-1] > 0.0:
-        return 20.0 * dx          # a flat profile: no road limit beyond its sampling
-    return float(1.0 / n[np.searchsorted(cum, 0.99 * cum[-1])])
+    if not isinstance(profile, RoadProfile):
+        profile = RoadProfile(profile.x, profile.elevation)
+    return profile.slope_wavelength_min

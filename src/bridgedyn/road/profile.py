@@ -147,6 +147,21 @@ class RoadProfile:
         return np.interp(xq, self.x, self._gradient[track], left=fill, right=fill)
 
     @cached_property
+    def slope_wavelength_min(self) -> float:
+        """Shortest wavelength that matters [m]: the one below which 1 % of the slope
+        variance lies, from the Hann-windowed periodogram of track 0 (the window keeps the
+        leakage of the profile's ends out of the short waves); computed once (every speed
+        of a run asks it for its time step)."""
+        z = np.asarray(self.elevation, dtype=float)[0]
+        dx = float(np.mean(np.diff(self.x)))
+        n = np.fft.rfftfreq(z.size, dx)
+        slope_power = np.abs(np.fft.rfft((z - z.mean()) * np.hanning(z.size))) ** 2 * n ** 2
+        cum = np.cumsum(slope_power)
+        if not cum[-1] > 0.0:
+            return 20.0 * dx          # a flat profile: no road limit beyond its sampling
+        return float(1.0 / n[np.searchsorted(cum, 0.99 * cum[-1])])
+
+    @cached_property
     def _gradient(self) -> np.ndarray:
         """dr/dx at the stations, (n_tracks, n_x), computed once (calls come per time step)."""
         edge = 2 if self.x.size > 2 else 1
