@@ -144,3 +144,29 @@ def test_straight_deck_centrifugal_force_is_zero_at_any_lane():
     P = np.repeat(v.static_wheel_loads()[:, None], path.n_t, axis=1)
     geo = (np.zeros(path.n_t), np.full(path.n_t, np.inf), np.zeros(path.n_t))
     assert np.all(condensed_deck_forces(v, P, path, geo)[1] == 0.0)
+
+
+def test_condensed_load_kept_for_a_path_gives_eqs_4_to_6_for_every_force():
+    """The force-independent terms of eqs. 4-8 are built once per path
+    (:class:`CondensedLoad`) and combined with each iteration's forces: for two different
+    force histories on one kept CondensedLoad, on a braking path (Fx and its moments), the
+    result is condensed_deck_forces of each, bit for bit, and eq. 5 (F_z = f_wk cos α − P)
+    holds to round-off."""
+    from bridgedyn.coupling.moving_load import CondensedLoad
+
+    v = library.get("3C")
+    path = VehiclePath(speed=80 / 3.6, dt=0.01, deck_length=100.0, wheel_x=v.wheel_x,
+                       wheel_y=v.wheel_y, lane_offset=1.5, approach_length=10.0,
+                       acceleration=-2.0)
+    n = path.n_t
+    geo = (np.full(n, -0.04), np.linspace(300.0, 500.0, n), np.full(n, 1.1))
+    kept = CondensedLoad.of(v, path, geo)
+    for seed in (1, 2):
+        F = _forces(v, n, seed)
+        out = kept.forces(F)
+        assert np.array_equal(out, condensed_deck_forces(v, F, path, geo))
+        on = path.cm_on_deck
+        f_wk = -(condense_to_centre(v, F).f_w - v.static_wheel_loads().sum())
+        assert np.allclose(out[2, on], (f_wk * np.cos(0.04) - v.static_wheel_loads().sum())[on],
+                           rtol=1e-13, atol=1e-10)
+        assert np.any(out[0, on] != 0.0) and np.all(out[:, ~on] == 0.0)

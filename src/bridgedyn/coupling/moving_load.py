@@ -53,6 +53,7 @@ symmetric (Σ P_i y_i = 0). Units: kN, kN·m, m, s, t, rad.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
@@ -100,35 +101,72 @@ def condensed_deck_forces(vehicle, contact_forces: np.ndarray, path: VehiclePath
         [Fx, Fy, Fz, Mx, My, Mz] [kN, kN·m], about the section centroid;
         zero while the CM is off the deck.
     """
-    phi, radius, ys = (np.asarray(g, dtype=float) for g in geometry)
-    F = np.asarray(contact_forces, dtype=float)
-    P_i = vehicle.static_wheel_loads()
-    total = condense_to_centre(vehicle, F)
-    static = condense_to_centre(vehicle, P_i)
-    sgn = path.sign                       # vehicle x, y -> deck ±x, ±y
-    P = float(static.f_w)
-    f_d = total.f_w - P
-    mx0, my0 = sgn * float(static.m_x), sgn * float(static.m_y)
-    mxd, myd = sgn * (total.m_x - static.m_x), sgn * (total.m_y - static.m_y)
-    l = path.lane_offset
-    H = vehicle.cm_height + ys
-    v = travel_state(path)[0]
-    fc = centrifugal_mass(vehicle, centrifugal) * v ** 2 * lane_curvature(radius, l)
-    c, s = np.cos(phi), np.sin(phi)
-    out = np.zeros((6, F.shape[1]))
-    out[1] = -fc + f_d * s
-    out[2] = -P - f_d * c
-    out[3] = (-P * (l * c - H * s) + fc * (l * s + H * c) - mx0 * c - f_d * l - mxd)
-    out[4] = my0 + myd * c
-    out[5] = myd * s
-    Fx = longitudinal_force(vehicle, path)
-    if Fx is not None:
-        out[0] = Fx
-        my, mz = braking_deck_terms(Fx, l, phi, arm_height(vehicle, path) + ys)
-        out[4] += my
-        out[5] += mz
-    out[:, ~path.cm_on_deck] = 0.0
-    return out
+    return CondensedLoad.of(vehicle, path, geometry, centrifugal).forces(contact_forces)
+
+
+@dataclass(frozen=True, eq=False)
+class CondensedLoad:
+    """The terms of eqs. 4-8 that do not depend on the tyre forces, for one path: what
+    :func:`condensed_deck_forces` combines with each iteration's forces (built once per
+    speed by :class:`~bridgedyn.coupling.placement.LoadPlacement`; the same operations in
+    the same order, so the same numbers to the last bit)."""
+
+    vehicle: object
+    static: object              # the static wheel loads condensed to the centre
+    sign: float
+    P: float
+    l: float
+    c: np.ndarray               # cos φ, sin φ at the CM (n_t,)
+    s: np.ndarray
+    fc: np.ndarray              # centrifugal force [kN] (n_t,)
+    mx_static: np.ndarray       # the Mx of the static weight and Fc [kN·m] (n_t,)
+    my0: float
+    Fx: np.ndarray | None       # the longitudinal force and its moments (None at constant v)
+    my_braking: np.ndarray | None
+    mz_braking: np.ndarray | None
+    off: np.ndarray             # (n_t,) bool: the CM off the deck
+
+    @classmethod
+    def of(cls, vehicle, path: VehiclePath, geometry, centrifugal="total") -> CondensedLoad:
+        """The force-independent terms along ``path`` (arguments of
+        :func:`condensed_deck_forces`)."""
+        phi, radius, ys = (np.asarray(g, dtype=float) for g in geometry)
+        static = condense_to_centre(vehicle, vehicle.static_wheel_loads())
+        sgn = path.sign                       # vehicle x, y -> deck ±x, ±y
+        P = float(static.f_w)
+        mx0, my0 = sgn * float(static.m_x), sgn * float(static.m_y)
+        l = path.lane_offset
+        H = vehicle.cm_height + ys
+        v = travel_state(path)[0]
+        fc = centrifugal_mass(vehicle, centrifugal) * v ** 2 * lane_curvature(radius, l)
+        c, s = np.cos(phi), np.sin(phi)
+        Fx = longitudinal_force(vehicle, path)
+        my = mz = None
+        if Fx is not None:
+            my, mz = braking_deck_terms(Fx, l, phi, arm_height(vehicle, path) + ys)
+        return cls(vehicle, static, sgn, P, l, c, s, fc,
+                   -P * (l * c - H * s) + fc * (l * s + H * c) - mx0 * c, my0, Fx, my, mz,
+                   ~path.cm_on_deck)
+
+    def forces(self, contact_forces: np.ndarray) -> np.ndarray:
+        """[Fx, Fy, Fz, Mx, My, Mz] (6, n_t) of the tyre forces (n_wheels, n_t) [kN]."""
+        F = np.asarray(contact_forces, dtype=float)
+        total = condense_to_centre(self.vehicle, F)
+        sgn, static, c, s = self.sign, self.static, self.c, self.s
+        f_d = total.f_w - self.P
+        mxd, myd = sgn * (total.m_x - static.m_x), sgn * (total.m_y - static.m_y)
+        out = np.zeros((6, F.shape[1]))
+        out[1] = -self.fc + f_d * s
+        out[2] = -self.P - f_d * c
+        out[3] = self.mx_static - f_d * self.l - mxd
+        out[4] = self.my0 + myd * c
+        out[5] = myd * s
+        if self.Fx is not None:
+            out[0] = self.Fx
+            out[4] += self.my_braking
+            out[5] += self.mz_braking
+        out[:, self.off] = 0.0
+        return out
 
 
 def wheel_deck_forces(vehicle, contact_forces: np.ndarray, path: VehiclePath,

@@ -29,7 +29,11 @@ import numpy as np
 import scipy.sparse as sp
 
 from bridgedyn.coupling.deck_operators import DeckOperators, StepOperator
-from bridgedyn.coupling.moving_load import condensed_deck_forces, wheel_deck_forces
+from bridgedyn.coupling.moving_load import (
+    CondensedLoad,
+    condensed_deck_forces,
+    wheel_deck_forces,
+)
 from bridgedyn.coupling.options import LoadOptions
 from bridgedyn.coupling.path import VehiclePath
 from bridgedyn.errors import InputError
@@ -124,6 +128,8 @@ class LoadPlacement:
         Eq. 9's read-outs: the CM's six motions (interpolated by the shape functions of
         the element under the CM, whatever the load mode), or each wheel's vertical motion.
     irregularity_from : {"centre", "wheels"}
+    condensed : CondensedLoad
+        The force-independent terms of eqs. 4-8 along the path (:meth:`deck_forces`).
     """
 
     vehicle: object
@@ -135,6 +141,7 @@ class LoadPlacement:
     wheels: tuple
     readouts: tuple
     irregularity_from: str
+    condensed: CondensedLoad
 
     @classmethod
     def build(cls, deck: Deck, vehicle, path: VehiclePath, loads: LoadOptions,
@@ -151,14 +158,16 @@ class LoadPlacement:
         else:
             readouts = tuple(op.combine(np.array([0.0, 0.0, 1.0, e, 0.0, 0.0]))
                              for op, e in zip(wheels, path.wheel_lateral, strict=True))
-        return cls(vehicle, path, loads, cm, deck.geometry(path.cm_station),
+        geometry_cm = deck.geometry(path.cm_station)
+        return cls(vehicle, path, loads, cm, geometry_cm,
                    deck.geometry(path.wheel_stations) if per_wheel else None, wheels,
-                   readouts, irregularity_from)
+                   readouts, irregularity_from,
+                   CondensedLoad.of(vehicle, path, geometry_cm, loads.centrifugal_mass))
 
     def deck_forces(self, forces: np.ndarray) -> np.ndarray:
-        """Eqs. 4-8: the condensed deck forces (6, n_t) at the CM (what eq. 10 compares)."""
-        return condensed_deck_forces(self.vehicle, forces, self.path, self.geometry_cm,
-                                     centrifugal=self.loads.centrifugal_mass)
+        """Eqs. 4-8: the condensed deck forces (6, n_t) at the CM (what eq. 10 compares),
+        their force-independent terms built once (:class:`CondensedLoad`)."""
+        return self.condensed.forces(forces)
 
     def load(self, forces: np.ndarray, deck_forces: np.ndarray) -> sp.csc_matrix:
         """The free-DOF load history of the tyre forces (n_free, n_t) in the load mode."""
