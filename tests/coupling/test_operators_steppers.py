@@ -68,3 +68,14 @@ def test_vehicle_filter_equals_rigid_deck_response():
     dyn = np.abs(ref.contact_forces - ref.static_wheel_loads[:, None]).max()
     assert np.abs(out.contact_forces - ref.contact_forces).max() < 1e-9 * dyn
     assert np.abs(out.u - ref.u).max() < 1e-9 * np.abs(ref.u).max()
+
+
+@pytest.mark.parametrize("shape", [(1000, 6, 6), (500, 12, 6), (300, 12, 1)])
+def test_step_products_equal_einsum(shape):
+    """The compiled per-step product of StepOperator.load is NumPy's
+    einsum("tkq,qt->tk") (the reference it replaces), bit for bit."""
+    from bridgedyn.coupling.deck_kernels import step_products
+
+    rng = np.random.default_rng(shape[1])
+    W, g = rng.standard_normal(shape), rng.standard_normal((shape[2], shape[0]))
+    assert np.array_equal(step_products(W, g), np.einsum("tkq,qt->tk", W, g))

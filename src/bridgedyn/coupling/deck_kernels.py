@@ -108,3 +108,18 @@ def consistent_weights(on: np.ndarray, j: np.ndarray, N: np.ndarray, L: np.ndarr
                     for a in range(3):
                         acc += EN[h + a, c] * H[a, d]
                     W[t, c, h + d] = acc
+
+
+@numba.njit(cache=True)
+def step_products(W: np.ndarray, g: np.ndarray) -> np.ndarray:
+    """``out[t, c] = Σ_q W[t, c, q] g[q, t]`` (n, k): each step's weights times its
+    generalised force (what ``einsum("tkq,qt->tk")`` gives, summed in the same order)."""
+    n, k, q = W.shape
+    out = np.empty((n, k))
+    for t in range(n):
+        for c in range(k):
+            acc = 0.0
+            for j in range(q):
+                acc += W[t, c, j] * g[j, t]
+            out[t, c] = acc
+    return out

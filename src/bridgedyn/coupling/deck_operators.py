@@ -26,7 +26,7 @@ import scipy.sparse as sp
 
 from bridgedyn.bridge.element import shape_matrix, transformation
 from bridgedyn.bridge.frame import gravity_end_loads
-from bridgedyn.coupling.deck_kernels import consistent_weights, node_weights
+from bridgedyn.coupling.deck_kernels import consistent_weights, node_weights, step_products
 from bridgedyn.errors import InputError
 from bridgedyn.units import G as GRAVITY
 
@@ -57,7 +57,7 @@ class StepOperator:
 
     def load(self, g: np.ndarray) -> sp.csc_matrix:
         """Load history (n_free, n_t) of the generalised forces g (q, n_t), sparse."""
-        vals = np.einsum("tkq,qt->tk", self.weights, g)
+        vals = step_products(self.weights, np.ascontiguousarray(g, dtype=float))
         # Column t holds step t's k entries: CSC directly (duplicates, i.e. the padding on
         # DOF 0, summed and the rows sorted: the canonical matrix a COO build gives).
         k = self.rows.shape[1]
