@@ -26,7 +26,7 @@ import scipy.sparse as sp
 
 from bridgedyn.bridge.element import shape_matrix, transformation
 from bridgedyn.bridge.frame import gravity_end_loads
-from bridgedyn.coupling.deck_kernels import consistent_weights, node_weights
+from bridgedyn.coupling.deck_kernels import consistent_weights, node_weights, step_products
 from bridgedyn.errors import InputError
 from bridgedyn.units import G as GRAVITY
 
@@ -57,7 +57,7 @@ class StepOperator:
 
     def load(self, g: np.ndarray) -> sp.csc_matrix:
         """Load history (n_free, n_t) of the generalised forces g (q, n_t), sparse."""
-        vals = np.einsum("tkq,qt->tk", self.weights, g)
+        vals = step_products(self.weights, np.ascontiguousarray(g, dtype=float))
         # Column t holds step t's k entries: CSC directly (duplicates, i.e. the padding on
         # DOF 0, summed and the rows sorted: the canonical matrix a COO build gives).
         k = self.rows.shape[1]
@@ -189,14 +189,16 @@ class DeckOperators:
 
     @cached_property
     def _element_loads(self) -> np.ndarray:
-        """Per deck element: free loads of its local end forces, (n_deck_el, k, 12):
-        Tbᵀ Λᵀ (consistent loads in local axes -> free DOFs)."""
+        """Per deck element: free loads of its local end forces, (n_deck_el, 12, k):
+        (Tbᵀ Λᵀ)ᵀ (consistent loads in local axes -> free DOFs), stored with the free DOFs
+        last so that the compiled kernel runs along them."""
         b = self.bridge
         lam = b.assembly.rotations[np.asarray(b.deck_elements, dtype=int)]     # (m, 3, 3)
         blk = self._element_blocks
         # Tbᵀ Λᵀ: (k, 12) with Λ = diag(λ, λ, λ, λ), one node-triple at a time.
         Tb = blk.dense.reshape(lam.shape[0], 4, 3, -1)
-        return np.einsum("mgic,mji->mcgj", Tb, lam).reshape(lam.shape[0], -1, 12)
+        E = np.einsum("mgic,mji->mcgj", Tb, lam).reshape(lam.shape[0], -1, 12)
+        return np.ascontiguousarray(np.transpose(E, (0, 2, 1)))
 
     def nearest_node(self, s: np.ndarray) -> np.ndarray:
         """Index into ``deck_nodes`` of the node carrying a "node" load at each station."""
@@ -247,28 +249,43 @@ class DeckOperators:
         s_all = np.asarray(stations, dtype=float).ravel()
         active = (s_all >= 0.0) & (s_all <= b.deck_length)
         s = np.clip(s_all, 0.0, b.deck_length)
-        R = b.alignment.frame(s)                                # (n, 3, 3), deck frame rows
+        # The rows of every step (those off the deck: of the nearer deck end, zero weights,
+        # so that the loaded DOFs are the same whatever the run-up), the weights only of
+        # the steps on the deck (a quarter of a run's steps are on the approach or after).
+        on = np.flatnonzero(active)
+        R = self._frames(s[on])                                 # (n_on, 3, 3), deck frame rows
         if mode == "node":
             idx = self.nearest_node(s)
             blk = self._node_blocks
             k = int(blk.n_cols[idx].max())
             rows = blk.cols[idx, :k]
             # free load = Tbᵀ (global [F, M] at the node) = Tbᵀ diag(Rᵀ, Rᵀ) g
-            W = node_weights(idx, blk.dense, R, k)
+            W = np.zeros((s.size, k, 6))
+            node_weights(on, idx[on], blk.dense, R, W)
         elif mode == "consistent":
             j, a = self.element_under(s)
             blk = self._element_blocks
             k = int(blk.n_cols[j].max())
             rows = blk.cols[j, :k]
-            els = b.deck_elements[j]
+            j, a = j[on], a[on]
             # free = Tbᵀ Λᵀ Nᵀ diag(λ Rᵀ, λ Rᵀ) g   (N: the element's shape functions)
-            L = b.frame.lengths[els]
-            W = consistent_weights(j, shape_matrix(a / L, 1.0), L, *_SHAPE_NONZERO,
-                                   self._element_loads, self._element_rotations, R, k)
+            L = b.frame.lengths[b.deck_elements[j]]
+            W = np.zeros((s.size, k, 6))
+            consistent_weights(on, j, shape_matrix(a / L, 1.0), L, *_SHAPE_NONZERO,
+                               self._element_loads, self._element_rotations, R, W)
         else:
             raise InputError("load_mode", mode, "'node' or 'consistent' (or 'wheels' for a run)")
-        W[~active] = 0.0
         return StepOperator(rows=rows, weights=W, n_free=self.n_free, active=active)
+
+    def _frames(self, s: np.ndarray) -> np.ndarray:
+        """The deck frames at stations ``s`` (``alignment.frame``), the last ones kept: a
+        placement asks for the load and the read-out operators at the same CM stations."""
+        last = self.__dict__.get("_last_frames")
+        if last is not None and last[0].shape == s.shape and np.array_equal(last[0], s):
+            return last[1]
+        R = self.bridge.alignment.frame(s)
+        self._last_frames = (s.copy(), R)
+        return R
 
     def geometry(self, stations) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Superelevation φ [rad], signed radius [m] and centroid depth y_s [m] at stations.
