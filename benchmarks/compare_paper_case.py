@@ -61,6 +61,12 @@ def walk(obj, prefix, out, seen):
         return
 
 
+def _outputs_field(key):
+    """Whether ``key`` is an output of an iteration (present but NaN when not recorded)."""
+    return key.rsplit(".", 1)[-1] in ("span_max_displacement", "span_max_positive_moment",
+                                       "span_min_moment", "span_max_torsion")
+
+
 def collect(res):
     out = {}
     walk(res.runs, "runs", out, set())
@@ -83,13 +89,25 @@ def main():
         return
     ref = np.load(path)
     bad = 0
-    missing = set(ref.files) ^ set(arrays)
+    # Absent by design: the outputs of an iteration not recorded (its record says
+    # outputs == "none": NaN span maxima, no histories or envelopes) and the new field
+    # `outputs` itself (a reference dumped before it existed).
+    unrecorded = {k[: -len(".outputs")] for k, v in arrays.items()
+                  if k.endswith(".outputs") and str(v) == "none"}
+    by_design = {k for k in set(ref.files) | set(arrays)
+                 if (k.endswith(".outputs") and k not in ref.files)
+                 or any(k.startswith(p + ".") for p in unrecorded)
+                 and (k not in arrays or _outputs_field(k))}
+    if by_design:
+        print(f"{len(by_design)} arrays absent by design (iterations not recorded: "
+              f"{len(unrecorded)}), skipped")
+    missing = (set(ref.files) ^ set(arrays)) - by_design
     for k in sorted(missing):
         print("key mismatch:", k, k in ref.files)
         bad += 1
     worst = (0.0, None)
     for k in ref.files:
-        if k not in arrays:
+        if k not in arrays or k in by_design:
             continue
         a, b = ref[k], np.asarray(arrays[k])
         if a.shape != b.shape:

@@ -164,7 +164,7 @@ def _run_and_write(sc, scenario, out: Path, speeds, no_figures: bool, quiet: boo
         for r in result.runs:
             note = getattr(r, "dt_note", "")
             console.print(Text(f"{r.speed_kmh:g} km/h: " + (note or f"dt = {r.dt:.3g} s")))
-        for line in integration_lines(result):
+        for line in integration_lines(result) + recording_lines(result):
             console.print(Text(line))
         a = sc.analysis.acceleration_m_s2
         if a != 0.0:
@@ -208,6 +208,25 @@ def integration_lines(result) -> list[str]:
     if len({line for *_, line in lines}) == 1:
         return [lines[0][2]] if lines and lines[0][2] else []
     return [f"{label}{v:g} km/h: {line}" for label, v, line in lines if line]
+
+
+def recording_lines(result) -> list[str]:
+    """Which iterations recorded the bridge's outputs, when some did not (one line per
+    speed; none when every iteration recorded all its outputs)."""
+    words = {"all": "", "spans": " (span outputs only)"}
+    lines = []
+    for r in result.runs:
+        its = r.iterations
+        kept = [it for it in its if getattr(it, "outputs", "all") != "none"]
+        if len(kept) == len(its) and all(it.outputs == "all" for it in kept):
+            continue
+        which = " and ".join(str(it.index) for it in kept) or "none"
+        others = ("" if len(kept) == len(its)
+                  else "; the others ran for the eq. 9 read-outs only")
+        lines.append(f"{r.speed_kmh:g} km/h: bridge outputs recorded in iteration(s) {which} "
+                     f"of {len(its)}{words.get(kept[-1].outputs if kept else 'all', '')}"
+                     f"{others} (analysis.recorded_iterations, analysis.outputs)")
+    return lines
 
 
 def _tables(result, reference: bool):

@@ -75,14 +75,15 @@ def couple(setup: SpeedSetup, progress: Callable[..., None] | None = None) -> Sp
     external = uncoupled_wheel_loads(setup.prepared.operators, tr, setup.options.loads)
     h = integrate_coupled(
         rep, VehicleBlock.of([e.vehicle for e in setup.entries]), contact,
-        outputs=None if modal else setup.outputs,
+        outputs=None if modal else setup.recorded_outputs,
         beta=0.25 if ig.beta is None else ig.beta, gamma=0.5 if ig.gamma is None else ig.gamma,
         convective=setup.options.coupling.convective, external=external)
     recorded = h.recorded
     if modal:
         load = coupled_load(contact, h.contact_forces, setup.prepared.operators.n_free,
                             external)
-        recorded = setup.integrator.run_recorded(load, setup.outputs.recorder(tr.t.size))
+        recorded = setup.integrator.run_recorded(load,
+                                                setup.recorded_outputs.recorder(tr.t.size))
     sl0 = tr.wheel_slices[0]
     forces0 = h.contact_forces[sl0]
     view = setup.path.on_grid(tr.station[sl0], tr.on_deck[sl0], tr.cm_station[0])

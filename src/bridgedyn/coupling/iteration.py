@@ -70,8 +70,10 @@ def iterate(setup: SpeedSetup, progress: Callable[..., None] | None = None, *,
 
     ``rigid_deck_only`` stops after step 4 of the first iteration (the moving-force
     method). ``progress(iteration, deviation_percent)`` is called after each iteration.
+    An iteration's bridge outputs are recorded as ``options.recording.iterations`` says
+    (the first and the last by default; the others give the eq. 9 read-outs only).
     """
-    opt = setup.options.iteration
+    opt, recording = setup.options.iteration, setup.options.recording
     n_max = 1 if rigid_deck_only else opt.max_iterations
     records, warnings = [], []
     road, forces_prev, spectra_prev, dynamic = setup.road, None, None, None
@@ -82,20 +84,26 @@ def iterate(setup: SpeedSetup, progress: Callable[..., None] | None = None, *,
         forces = relax(np.vstack([v.contact_forces for v in vehicles]), forces_prev,
                        opt.relaxation)
         deck_forces = setup.traffic_deck_forces(forces)               # steps 2-3, eqs. 4-8
-        bridge = setup.bridge_response(setup.traffic_load(forces, deck_forces))  # step 4
         spectra = [setup.spectrum(g, k) for k, g in enumerate(deck_forces)]
+        # Steps 7-9 need the forces only: whether this iteration is the last is known
+        # before its bridge transient, which records its outputs only if asked.
         dev = None if spectra_prev is None else deviation(setup, deck_forces, spectra_prev)
         dev_t = None if not records else time_change(setup, forces, records[-1])
+        done = opt.converged(dev, dev_t)
+        recorded = recording.records(j, done or j == n_max)
+        bridge = setup.bridge_response(setup.traffic_load(forces, deck_forces),  # step 4
+                                       recorded=recorded)
         vehicle_warnings = [(f"vehicle {k + 1}: {w}" if several else w)
                             for k, v in enumerate(vehicles) for w in v.warnings]
         record, dynamic = setup.record(j, dev, road, forces, deck_forces[0], bridge,
                                        vehicle_warnings, time_deviation=dev_t,
-                                       vehicle_acceleration=np.vstack([v.a for v in vehicles]))
+                                       vehicle_acceleration=np.vstack([v.a for v in vehicles]),
+                                       recorded=recorded)
         records.append(record)
         warnings += [f"iteration {j}: {w}" for w in vehicle_warnings]
         if progress is not None:
             progress(j, dev)
-        if opt.converged(dev, dev_t):                                 # steps 7-9
+        if done:
             converged = True
             break
         road = setup.road + setup.deck_under_wheels(bridge.readouts)  # eq. 9, every wheel

@@ -14,6 +14,8 @@ from typing import Literal
 LoadMode = Literal["node", "consistent", "wheels"]
 Integrator = Literal["newmark", "modal"]
 DirectSolver = Literal["auto", "complete-modal", "banded"]
+RecordedIterations = Literal["first and last", "all", "last"]
+RecordedOutputs = Literal["all", "spans"]
 
 
 @dataclass(frozen=True)
@@ -146,6 +148,38 @@ class CouplingOptions:
 
 
 @dataclass(frozen=True)
+class RecordingOptions:
+    """What the bridge transients record besides the eq. 9 read-outs (which every iteration
+    needs).
+
+    Attributes
+    ----------
+    iterations : {"first and last", "all", "last"}
+        Iterations whose bridge outputs (envelopes, histories, reactions) are recorded: the
+        first and the last (default: what the paper's Table 5 and Figs. 16-17 compare), every
+        one, or the last only (a study). Another iteration runs its transient with the
+        read-outs only; its record has NaN span maxima and no histories or envelopes
+        (``IterationRecord.outputs == "none"``). The iteration knows it is the last before
+        its transient (its convergence measures come from the forces of its vehicle run).
+    outputs : {"all", "spans"}
+        Outputs a recorded iteration keeps: all of them (default: deck displacement,
+        acceleration, moment, shear and torsion at every node, the supports, bearings and
+        piers, the history stations), or what the span envelopes and the history stations
+        need (deck displacement, moment and torsion at every node; the station histories
+        without accelerations; no deck envelopes, reactions or piers: those are None).
+    """
+
+    iterations: RecordedIterations = "first and last"
+    outputs: RecordedOutputs = "all"
+
+    def records(self, index: int, last: bool) -> bool:
+        """Whether iteration ``index`` (1-based; ``last``: it is the last) is recorded."""
+        if self.iterations == "all" or last:
+            return True
+        return self.iterations == "first and last" and index == 1
+
+
+@dataclass(frozen=True)
 class AnalysisOptions:
     """Every option of a speed run, by concern."""
 
@@ -153,6 +187,7 @@ class AnalysisOptions:
     loads: LoadOptions = field(default_factory=LoadOptions)
     iteration: IterationOptions = field(default_factory=IterationOptions)
     coupling: CouplingOptions = field(default_factory=CouplingOptions)
+    recording: RecordingOptions = field(default_factory=RecordingOptions)
 
 
 #: The defaults (frozen, so one shared instance serves as every default argument).

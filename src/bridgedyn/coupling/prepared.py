@@ -196,6 +196,13 @@ class Outputs:
     support_stations: np.ndarray | None = None
     bearing_support: np.ndarray | None = None
     piers: tuple[int, ...] = ()
+    #: Whether the accelerations of :attr:`rate_rows` are recorded.
+    rates: bool = True
+    #: Rows of the complete outputs these are (None: these are the complete outputs).
+    source_rows: np.ndarray | None = None
+
+    #: Blocks the span envelopes and the station histories need (:meth:`select`).
+    SPAN_BLOCKS = ("displacement", "moment", "torsion", "history")
 
     @classmethod
     def build(cls, bridge, ops: DeckOperators, history_stations) -> Outputs:
@@ -279,6 +286,42 @@ class Outputs:
                   ("bearing", empty), ("pier_top", empty), ("pier_base", empty))
         return tuple((name, b, z(b)) for name, b in blocks)
 
+    def select(self, which: str) -> Outputs:
+        """The outputs a run records: ``"all"`` (these) or ``"spans"`` (:attr:`SPAN_BLOCKS`
+        only, without accelerations; the other blocks empty), kept so that every transient
+        of the bridge gets the same operator object (its integrator's maps are cached by
+        it)."""
+        if which == "all":
+            return self
+        if which != "spans":
+            raise ValueError(which)
+        return self._spans
+
+    @cached_property
+    def _spans(self) -> Outputs:
+        keep = np.concatenate([self.rows(name) for name in self.SPAN_BLOCKS])
+        layout, first = {}, 0
+        for name in self.SPAN_BLOCKS:
+            n = self.layout[name].stop - self.layout[name].start
+            layout[name] = slice(first, first + n)
+            first += n
+        for name in self.layout:
+            layout.setdefault(name, slice(first, first))
+        return dataclasses.replace(
+            self, operator=self.operator[keep], layout=layout,
+            self_weight_correction=self.self_weight_correction[keep], rates=False,
+            support_names=(), support_stations=np.zeros(0), bearing_support=np.zeros(0, int),
+            piers=(), source_rows=keep)
+
+    @cached_property
+    def _no_fixed(self) -> sp.csr_matrix:
+        return sp.csr_matrix((0, self.operator.shape[1]))
+
+    def readout_recorder(self, n_t: int, readouts) -> OutputRecorder:
+        """A recorder of the read-outs only (an iteration whose outputs are not recorded),
+        with one empty operator for every transient of the bridge."""
+        return OutputRecorder(self._no_fixed, np.zeros(0, dtype=int), readouts, n_t)
+
     def rows(self, name: str) -> np.ndarray:
         """Rows of the block ``name`` (:attr:`layout`)."""
         sl = self.layout[name]
@@ -297,21 +340,26 @@ class Outputs:
     @property
     def rate_rows(self) -> np.ndarray:
         """Rows whose accelerations are recorded: every deck node's and every history
-        station's vertical displacement."""
+        station's vertical displacement (none without :attr:`rates`)."""
+        if not self.rates:
+            return np.zeros(0, dtype=int)
         return np.concatenate([self.rows("displacement"), self.rows("history")[::_PER_STATION]])
 
     @property
     def rate_history(self) -> np.ndarray:
         """Positions in :attr:`rate_rows` whose acceleration histories are kept (the
         history stations)."""
+        if not self.rates:
+            return np.zeros(0, dtype=int)
         return self.n_nodes + np.arange(self.history_stations.size)
 
     @property
     def companions(self) -> np.ndarray:
         """Row kept at each row's extremes: the moment at the shear's and vice versa."""
         comp = np.arange(self.operator.shape[0])
-        comp[self.rows("shear")] = self.rows("moment")
-        comp[self.rows("moment")] = self.rows("shear")
+        if self.rows("shear").size:
+            comp[self.rows("shear")] = self.rows("moment")
+            comp[self.rows("moment")] = self.rows("shear")
         return comp
 
     def recorder(self, n_t: int, readouts=(), fixed=None) -> OutputRecorder:

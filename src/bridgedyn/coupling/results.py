@@ -248,9 +248,11 @@ class IterationRecord:
         loads actually applied (it is what eq. 10 compares).
     spectrum_frequency_hz, spectrum_amplitude : ndarray (n_f,)
         One-sided FFT amplitude of F_z (the applied vertical force) [Hz, kN].
-    histories : StationHistories
+    histories : StationHistories or None
+        None where the iteration's outputs were not recorded (``outputs == "none"``).
     span_max_displacement : ndarray (n_spans,)
-        Maximum downward deck displacement over the span and time [m].
+        Maximum downward deck displacement over the span and time [m] (NaN where not
+        recorded, as the other span maxima).
     span_max_positive_moment, span_min_moment : ndarray (n_spans,)
         Maximum sagging and minimum (most hogging) vertical moment [kN·m].
     span_max_torsion : ndarray (n_spans,)
@@ -272,6 +274,12 @@ class IterationRecord:
     vehicle_dofs : tuple of str
         Label of each row of ``vehicle_acceleration`` ("bounce", "roll", "pitch", ...,
         "wheel 1", ...; prefixed "vehicle k: " after the first vehicle).
+    outputs : {"all", "spans", "none"}
+        Which bridge outputs this iteration recorded
+        (:class:`~bridgedyn.coupling.options.RecordingOptions`): all, those of the span
+        envelopes and the history stations (no deck envelopes, reactions or piers, no
+        accelerations), or none (an intermediate iteration: its transient gave the eq. 9
+        read-outs only).
     """
 
     index: int
@@ -282,7 +290,7 @@ class IterationRecord:
     deck_forces: np.ndarray
     spectrum_frequency_hz: np.ndarray
     spectrum_amplitude: np.ndarray
-    histories: StationHistories
+    histories: StationHistories | None
     span_max_displacement: np.ndarray
     span_max_positive_moment: np.ndarray
     span_min_moment: np.ndarray
@@ -294,6 +302,12 @@ class IterationRecord:
     pier_responses: PierResponses | None = None
     vehicle_acceleration: np.ndarray | None = None
     vehicle_dofs: tuple[str, ...] = ()
+    outputs: str = "all"
+
+    @property
+    def recorded(self) -> bool:
+        """Whether this iteration's bridge outputs were recorded (not read-outs only)."""
+        return self.outputs != "none"
 
     @property
     def body_vertical_acceleration(self) -> np.ndarray | None:

@@ -276,47 +276,74 @@ class SpeedSetup:
             i += n
         return np.vstack(out)
 
-    def bridge_response(self, F):
-        """Integrate the bridge from rest under F (n_free, n_t): the recorded outputs and
-        the eq. 9 read-outs of every vehicle (from rest: the steps of the vehicles' run-up on
-        the approach, before the first load, are integrated too and give the rest state)."""
-        rec = self.outputs.recorder(F.shape[1], self.readouts)
+    @cached_property
+    def recorded_outputs(self) -> Outputs:
+        """The outputs a recorded iteration keeps (``recording.outputs``: all of
+        :attr:`outputs`, or those of the span envelopes and the history stations)."""
+        return self.outputs.select(self.options.recording.outputs)
+
+    def bridge_response(self, F, recorded: bool = True):
+        """Integrate the bridge from rest under F (n_free, n_t): the recorded outputs
+        (:attr:`recorded_outputs`; none if not ``recorded``) and the eq. 9 read-outs of every
+        vehicle (from rest: the steps of the vehicles' run-up on the approach, before the
+        first load, are integrated too and give the rest state)."""
+        if recorded:
+            rec = self.recorded_outputs.recorder(F.shape[1], self.readouts)
+        else:
+            rec = self.outputs.readout_recorder(F.shape[1], self.readouts)
         return self.integrator.run_recorded(F, rec)
 
     def record(self, index: int, deviation, road, forces, deck_forces, response,
-               bridge_warnings=(), time_deviation=None, vehicle_acceleration=None
-               ) -> tuple[IterationRecord, SpanEnvelopes]:
-        """The iteration record of a bridge response (a :class:`~bridgedyn.solvers.Recorded`),
-        and its span envelopes without self-weight (the DAF's numerator).
+               bridge_warnings=(), time_deviation=None, vehicle_acceleration=None,
+               recorded: bool = True) -> tuple[IterationRecord, SpanEnvelopes]:
+        """The iteration record of a bridge response (a :class:`~bridgedyn.solvers.Recorded`
+        of :attr:`recorded_outputs`, or of the read-outs only if not ``recorded``: then the
+        span maxima are NaN and the histories and envelopes None), and its span envelopes
+        without self-weight (the DAF's numerator).
 
         ``vehicle_acceleration`` (n_vehicle_dofs, n_t): the vehicle DOFs' accelerations;
         default: those of the first vehicle's rigid-deck response on ``road`` (the one
         this iteration ran, :meth:`vehicle_response`).
         """
         n_spans = len(self.bridge.spans)
-        maximum, minimum, history = response.maximum, response.minimum, response.history
-        vehicle_only = self.outputs.envelopes(maximum, minimum, n_spans)
-        sw = self.self_weight_outputs
-        if sw is not None:
-            maximum, minimum = maximum + sw, minimum + sw
-            history = history + sw[self.outputs.history_rows][:, None]
-        env = self.outputs.envelopes(maximum, minimum, n_spans)
+        o = self.recorded_outputs
+        if recorded:
+            maximum, minimum, history = response.maximum, response.minimum, response.history
+            vehicle_only = o.envelopes(maximum, minimum, n_spans)
+            sw = self._recorded_self_weight
+            if sw is not None:
+                maximum, minimum = maximum + sw, minimum + sw
+                history = history + sw[o.history_rows][:, None]
+            env = o.envelopes(maximum, minimum, n_spans)
+            histories = o.histories(history, response.rate_history)
+            extra = self._deck_records(response, sw)
+            what = self.options.recording.outputs
+        else:
+            env = vehicle_only = SpanEnvelopes(*np.full((4, n_spans), np.nan))
+            histories, extra, what = None, {}, "none"
         fr, amp = self.spectrum(deck_forces)
         if vehicle_acceleration is None:
             vehicle_acceleration = self.vehicle_response(road).a
-        extra = self._deck_records(response, sw)
         rec = IterationRecord(
             index=index, deviation_percent=deviation, road_under_wheels=road,
             contact_forces=forces, condensed=condense_to_centre(self.vehicle, forces[:self._n0]),
             deck_forces=deck_forces, spectrum_frequency_hz=fr, spectrum_amplitude=amp,
-            histories=self.outputs.histories(history, response.rate_history),
+            histories=histories,
             span_max_displacement=env.span_max_displacement,
             span_max_positive_moment=env.span_max_positive_moment,
             span_min_moment=env.span_min_moment, span_max_torsion=env.span_max_torsion,
             bridge_warnings=tuple(bridge_warnings), time_deviation_percent=time_deviation,
             vehicle_acceleration=vehicle_acceleration,
-            vehicle_dofs=self._vehicle_dofs(vehicle_acceleration.shape[0]), **extra)
+            vehicle_dofs=self._vehicle_dofs(vehicle_acceleration.shape[0]), outputs=what,
+            **extra)
         return rec, vehicle_only
+
+    @cached_property
+    def _recorded_self_weight(self) -> np.ndarray | None:
+        """:attr:`self_weight_outputs` of the :attr:`recorded_outputs` rows (or None)."""
+        sw = self.self_weight_outputs
+        rows = self.recorded_outputs.source_rows
+        return sw if sw is None or rows is None else sw[rows]
 
     def _vehicle_dofs(self, n: int) -> tuple[str, ...]:
         """Labels of the vehicle DOF rows (the first ``n`` of all vehicles, stacked)."""
@@ -329,10 +356,11 @@ class SpeedSetup:
         return tuple(out[:n])
 
     def _deck_records(self, response, sw) -> dict:
-        """Deck envelopes, support reactions and pier responses of a recorded response."""
-        if response.extremes is None:
+        """Deck envelopes, support reactions and pier responses of a recorded response (none
+        when only the span outputs are recorded)."""
+        o, t, cm = self.recorded_outputs, self.traffic.t, self.traffic.cm_station[0]
+        if response.extremes is None or o.source_rows is not None:
             return {}
-        o, t, cm = self.outputs, self.traffic.t, self.traffic.cm_station[0]
         return {"deck_envelopes": o.deck_envelopes(response, t, cm, sw),
                 "support_reactions": o.support_reactions(response, t, cm, sw),
                 "pier_responses": o.pier_responses(response, t, cm, sw)}

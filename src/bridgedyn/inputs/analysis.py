@@ -129,6 +129,16 @@ class AnalysisInput(Frozen):
         Mass of the centrifugal force m v²/R: the whole vehicle (default: the
         deck carries the centripetal force of the axles too) or the sprung body
         only (the paper's literal reading, section 2.1).
+    recorded_iterations : {"first and last", "all", "last"}
+        Iterations whose bridge outputs are recorded (envelopes, station histories,
+        reactions): the first and the last (default; the paper's Table 5 compares them),
+        every one, or the last only. The others integrate the bridge for the eq. 9
+        read-outs only: their span maxima are NaN and their histories absent ("not
+        recorded" in the report and the files).
+    outputs : {"all", "spans"}
+        Outputs recorded: every one (default), or only what the span envelopes and the
+        history stations need (deck displacement, moment and torsion; the histories without
+        accelerations): no deck envelopes, support, bearing or pier results.
     """
 
     speeds_kmh: list[SpeedKmh] = Field(default_factory=lambda: [40.0, 60.0, 80.0], min_length=1)
@@ -159,6 +169,12 @@ class AnalysisInput(Frozen):
     newmark: NewmarkInput = Field(default_factory=NewmarkInput)
     start_from: Literal["rest", "self-weight"] = "rest"
     centrifugal_mass: Literal["total", "sprung"] = "total"
+    recorded_iterations: Literal["first and last", "all", "last"] = Field(
+        "first and last", description="iterations whose bridge outputs are recorded "
+                                      "(the others: the eq. 9 read-outs only)")
+    outputs: Literal["all", "spans"] = Field(
+        "all", description="outputs recorded: all, or those of the span envelopes and the "
+                           "history stations")
     max_steps: int = Field(
         1_000_000, ge=100, le=10**9,
         description="largest number of time steps of one speed, checked before the run "
@@ -212,6 +228,7 @@ class AnalysisInput(Frozen):
             IntegrationOptions,
             IterationOptions,
             LoadOptions,
+            RecordingOptions,
         )
 
         nm = self.newmark
@@ -225,4 +242,6 @@ class AnalysisInput(Frozen):
             iteration=IterationOptions(
                 tolerance_percent=self.tolerance_percent, max_iterations=self.max_iterations,
                 relaxation=self.relaxation, irregularity_from=self.irregularity_from,
-                convergence=self.convergence, time_tolerance_percent=self.time_tolerance_percent))
+                convergence=self.convergence, time_tolerance_percent=self.time_tolerance_percent),
+            recording=RecordingOptions(iterations=self.recorded_iterations,
+                                       outputs=self.outputs))

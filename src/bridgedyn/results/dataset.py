@@ -262,13 +262,22 @@ def speed_dataset(run) -> xr.Dataset:
         ("iteration",), np.array([np.nan if it.deviation_percent is None
                                   else it.deviation_percent for it in its]), "%",
         "eq. 10 deviation against the previous iteration (NaN for the first)")
+    recorded = [int(it.index) for it in its if getattr(it, "outputs", "all") != "none"]
     for q in ITERATION_VARS:
         values = [q.get(it) for it in its]
-        if any(v is None for v in values):
+        given = [v for v in values if v is not None]
+        if len(given) < len(recorded) or not given:
             continue
-        data[q.name] = _var(("iteration", *q.dims), np.stack([np.asarray(v, float)
-                                                              for v in values]),
+        # An iteration whose outputs were not recorded: NaN rows, and the variable says
+        # which iterations hold values.
+        shape = np.shape(given[0])
+        data[q.name] = _var(("iteration", *q.dims),
+                            np.stack([np.full(shape, np.nan) if v is None
+                                      else np.asarray(v, float) for v in values]),
                             q.units, q.long_name)
+        if len(given) < len(values):
+            data[q.name].attrs["recorded_iterations"] = json.dumps(
+                [int(it.index) for it, v in zip(its, values, strict=True) if v is not None])
         if "time" in q.dims or "frequency" in q.dims:
             data[q.name].attrs["significant_bits"] = q.significant_bits or HISTORY_BITS
     coords = {
@@ -278,7 +287,7 @@ def speed_dataset(run) -> xr.Dataset:
                           "iteration number (1 = rigid deck)"),
         "wheel": _var(("wheel",), np.arange(1, n_wheels + 1), "1",
                       "wheel number: left wheels front to back, then right wheels"),
-        "station": _var(("station",), np.asarray(first.histories.stations, dtype=float), "m",
+        "station": _var(("station",), np.asarray(_stations(its), dtype=float), "m",
                         "deck station (arc length along the deck axis) of the recorded section"),
         "span": _var(("span",), np.arange(1, len(first.span_max_displacement) + 1), "1",
                      "span number from abutment E1"),
@@ -292,8 +301,20 @@ def speed_dataset(run) -> xr.Dataset:
              "dt_s": float(run.dt), "method": str(run.method),
              "bridge_integration": str(getattr(run, "bridge_integration", "")),
              "converged": int(bool(run.converged)), "n_iterations": len(its),
+             "recorded_iterations": json.dumps(recorded),
+             "recorded_outputs": json.dumps({str(int(it.index)): str(getattr(it, "outputs",
+                                                                              "all"))
+                                             for it in its}),
              "warnings": json.dumps(list(run.warnings))}
     return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def _stations(its) -> np.ndarray:
+    """The history stations [m] (of an iteration that recorded them)."""
+    for it in its:
+        if it.histories is not None:
+            return it.histories.stations
+    return np.zeros(0)
 
 
 def _record_coords(run) -> dict[str, xr.Variable]:

@@ -199,9 +199,10 @@ def _span_names(bridge, stations) -> list[str]:
 def station_histories(run, quantity: str, bridge=None):
     """Vertical displacement [cm] or bending moment [kN·m] at each recorded station against
     the position of the vehicle's CM: 1st and last iteration, and the static crawl of the
-    same vehicle beside them (what the DAF divides by)."""
+    same vehicle beside them (what the DAF divides by). An iteration whose outputs were not
+    recorded (``analysis.recorded_iterations``) has no curve; the legend says so."""
     first, last = run.iterations[0], run.iterations[-1]
-    stations = first.histories.stations
+    stations = last.histories.stations
     if quantity == "displacement":
         get, scale, ylabel = (lambda h: h.vertical_displacement), 100.0, "u_z [cm]"
         title = "Vertical displacement"
@@ -213,7 +214,11 @@ def station_histories(run, quantity: str, bridge=None):
     n = max(len(stations), 1)
     fig, axes = _figure(n, 1, size=(10.0, 1.5 + 1.8 * n))
     for k, (ax, name) in enumerate(zip(axes[:, 0], _span_names(bridge, stations), strict=True)):
-        ax.plot(run.cm_station, scale * get(first.histories)[k], lw=0.8, label="1st iteration")
+        if first.histories is not None:
+            ax.plot(run.cm_station, scale * get(first.histories)[k], lw=0.8,
+                    label="1st iteration")
+        else:
+            ax.plot([], [], lw=0.8, label="1st iteration: not recorded")
         if len(run.iterations) > 1:
             ax.plot(run.cm_station, scale * get(last.histories)[k], lw=0.8, ls="--",
                     label=f"{last.index}{_ordinal(last.index)} iteration")

@@ -162,6 +162,7 @@ class _Iteration:
     span_max_displacement: np.ndarray
     span_max_positive_moment: np.ndarray
     time_deviation_percent: float | None = None
+    outputs: str = "all"
 
 
 @dataclass(frozen=True)
@@ -185,7 +186,7 @@ def _runs(summary: dict[str, Any]) -> list[_Run]:
         its = tuple(_Iteration(int(it["index"]), it["deviation_percent"],
                                _arr(s["max_displacement_m"] for s in it["spans"]),
                                _arr(s["max_positive_moment_kNm"] for s in it["spans"]),
-                               it.get("time_deviation_percent"))
+                               it.get("time_deviation_percent"), it.get("outputs", "all"))
                     for it in r["iterations"])
         spans = r["spans"]
         out.append(_Run(float(r["speed_kmh"]), its, r.get("deviation_first_to_last_percent"),
@@ -297,6 +298,8 @@ def _scenario(summary: dict[str, Any], toml_text: str) -> str:
             for r in summary["runs"] if r.get("bridge_integration"))) or "—"),
         ("acceleration [m/s²]", _acceleration(an.get("acceleration_m_s2", 0.0))),
         ("lane offset [m]", an.get("lane_offset", 3.15)),
+        ("recorded iterations", an.get("recorded_iterations", "first and last")),
+        ("recorded outputs", an.get("outputs", "all")),
         ("bridgedyn", summary["bridgedyn_version"]),
     ]
     return _section("scenario", "Scenario", _kv(pairs))
@@ -309,6 +312,11 @@ def _acceleration(a: float) -> str:
     return f"{a:g} ({'braking' if a < 0 else 'accelerating'} from the deck entry)"
 
 
+#: The iteration table's words for ``IterationRecord.outputs``.
+_OUTPUTS = {"all": "recorded", "spans": "recorded (span outputs)",
+            "none": "not recorded (eq. 9 read-outs only)"}
+
+
 def _iteration_record(summary: dict[str, Any]) -> str:
     rows = []
     for r in summary["runs"]:
@@ -316,9 +324,12 @@ def _iteration_record(summary: dict[str, Any]) -> str:
             rows.append({"speed [km/h]": r["speed_kmh"], "iteration": it["index"],
                          "deviation [%]": it["deviation_percent"],
                          "F_z spectrum peak [Hz]": it["spectrum_peak_hz"],
+                         "bridge outputs": _OUTPUTS.get(it.get("outputs", "all"), "?"),
                          "warnings": "; ".join(it["warnings"]) or "—"})
     note = ("Deviation of eq. 10 against the previous iteration; iteration 1 is the rigid "
-            "deck. Converged: " + "; ".join(f"{r['speed_kmh']:g} km/h "
+            "deck. Bridge outputs: what the iteration's bridge transient recorded "
+            "(analysis.recorded_iterations, analysis.outputs); an iteration not recorded "
+            "ran it for the eq. 9 read-outs only. Converged: " + "; ".join(f"{r['speed_kmh']:g} km/h "
                                             f"{'yes' if r['converged'] else 'NO'} in "
                                             f"{r['n_iterations']}" for r in summary["runs"]))
     return _section("iterations", "Iteration record",

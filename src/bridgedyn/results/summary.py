@@ -109,7 +109,7 @@ def _iteration(it) -> dict[str, Any]:
     return {"index": int(it.index), "deviation_percent": _num(it.deviation_percent),
             "time_deviation_percent": _num(it.time_deviation_percent),
             "spectrum_peak_hz": _spectrum_peak(it), "warnings": list(it.bridge_warnings),
-            "spans": spans}
+            "outputs": str(getattr(it, "outputs", "all")), "spans": spans}
 
 
 def _daf_notes(run, k: int, code_row) -> dict[str, Any]:

@@ -64,6 +64,8 @@ PAPER_SPAN_MAXIMA: dict[float, dict[int, tuple[tuple[float, float], ...]]] = {
 PAPER_LAST_ITERATION = 3
 
 _DASH = "—"
+#: The cell of a value an iteration did not record (``analysis.recorded_iterations``).
+NOT_RECORDED = "not recorded"
 
 
 @dataclass(frozen=True)
@@ -268,10 +270,13 @@ def table5(runs, *, reference: bool = True) -> ComparisonTable:
                 u = 100.0 * float(it.span_max_displacement[k])
                 m = float(it.span_max_positive_moment[k])
                 ref = paper[paper_it][k] if paper is not None and k < len(paper[paper_it]) else None
-                row.append(_f(u, 2))
+                shown = _f(u, 2), _f(m, 0)
+                if getattr(it, "outputs", "all") == "none":
+                    shown = NOT_RECORDED, NOT_RECORDED
+                row.append(shown[0])
                 if reference:
                     row.append(_f(ref[0] if ref else None, 2))
-                row.append(_f(m, 0))
+                row.append(shown[1])
                 if reference:
                     row.append(_f(ref[1] if ref else None, 0))
             rows.append(tuple(row))

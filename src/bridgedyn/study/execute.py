@@ -39,6 +39,10 @@ from bridgedyn.threads import SINGLE_THREAD_ENV
 
 RunFunction = Callable[..., dict[str, Any]]
 
+#: What :func:`run_one` records of a run: the last iteration's span outputs and station
+#: histories only (its record is the same as with everything recorded, to round-off).
+STUDY_RECORDING = {"recorded_iterations": "last", "outputs": "spans"}
+
 
 @dataclass(frozen=True)
 class StudyProgress:
@@ -120,7 +124,9 @@ def run_one(scenario_dict: dict[str, Any], speed_kmh: float, seed: int, *,
 
     The bridge is prepared once per process and kept for the next runs on it
     (:func:`bridgedyn.study.bridge_cache.cached_bridge`): a worker builds nothing for
-    them but the run's own road, vehicle and transient.
+    them but the run's own road, vehicle and transient. The run records only what the
+    record holds (:data:`STUDY_RECORDING`: the last iteration's span outputs and station
+    histories; the other iterations give the eq. 9 read-outs only).
 
     Parameters
     ----------
@@ -145,6 +151,9 @@ def run_one(scenario_dict: dict[str, Any], speed_kmh: float, seed: int, *,
     data = dict(scenario_dict)
     data["seed"] = int(seed)
     scenario = load_scenario(data).with_speeds([float(speed_kmh)])
+    # The record needs the last iteration's span maxima (and histories), not every
+    # iteration's envelopes of every output: the same numbers, fewer recorded.
+    scenario = scenario.with_analysis(**STUDY_RECORDING)
     result = run_scenario(scenario, bridge=cached_bridge(scenario))
     run = result.runs[0]
     rec = _speed_run_values(run)
