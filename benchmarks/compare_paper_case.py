@@ -96,8 +96,8 @@ def main():
                   if k.endswith(".outputs") and str(v) == "none"}
     by_design = {k for k in set(ref.files) | set(arrays)
                  if (k.endswith(".outputs") and k not in ref.files)
-                 or any(k.startswith(p + ".") for p in unrecorded)
-                 and (k not in arrays or _outputs_field(k))}
+                 or (any(k.startswith(p + ".") for p in unrecorded)
+                 and (k not in arrays or _outputs_field(k)))}
     if by_design:
         print(f"{len(by_design)} arrays absent by design (iterations not recorded: "
               f"{len(unrecorded)}), skipped")

@@ -55,11 +55,13 @@ def options(**fields):
         IntegrationOptions,
         IterationOptions,
         LoadOptions,
+        RecordingOptions,
     )
 
     parts = {}
     for name, cls in (("integration", IntegrationOptions), ("loads", LoadOptions),
-                      ("iteration", IterationOptions), ("coupling", CouplingOptions)):
+                      ("iteration", IterationOptions), ("coupling", CouplingOptions),
+                      ("recording", RecordingOptions)):
         names = {f.name for f in dataclasses.fields(cls)}
         parts[name] = cls(**{k: v for k, v in fields.items() if k in names})
         fields = {k: v for k, v in fields.items() if k not in names}

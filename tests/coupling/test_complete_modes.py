@@ -227,7 +227,8 @@ def test_complete_modal_newmark_equals_banded_newmark_on_the_paper_bridge(paper_
 @pytest.fixture(scope="module")
 def beam_runs():
     """The straight-beam example at 80 km/h by both direct paths: (complete modal, banded)."""
-    sc = load_scenario("straight-beam").with_speeds([80.0])
+    sc = load_scenario("straight-beam").with_speeds([80.0]).with_analysis(
+        recorded_iterations="all")     # every iteration's outputs are compared
     return run_scenario(sc), run_scenario(sc.with_analysis(direct_solver="banded"))
 
 

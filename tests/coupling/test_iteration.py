@@ -76,8 +76,10 @@ def test_moving_force_is_the_first_iteration(flexible):
 def test_modal_agrees_with_newmark(flexible):
     """Modal superposition (8 modes + static correction) within 0.5 % of direct Newmark
     for the span envelopes of every iteration (the issue's tolerance)."""
-    a = _run(flexible, integrator="newmark", max_iterations=3, tolerance_percent=1e-9)
-    b = _run(flexible, integrator="modal", max_iterations=3, tolerance_percent=1e-9)
+    a = _run(flexible, integrator="newmark", max_iterations=3, tolerance_percent=1e-9,
+             iterations="all")
+    b = _run(flexible, integrator="modal", max_iterations=3, tolerance_percent=1e-9,
+             iterations="all")
     for ia, ib in zip(a.iterations, b.iterations, strict=True):
         assert ib.span_max_displacement[0] == pytest.approx(ia.span_max_displacement[0],
                                                             rel=5e-3)

@@ -93,3 +93,34 @@ def test_paper_bridge_speed_study_one_command(tmp_path, capsys):
     assert "180 runs planned" in capsys.readouterr().out
     assert main(["study-report", str(tmp_path / "out")]) == 0
     assert (tmp_path / "out" / "report" / "daf-speed-moment.png").stat().st_size > 10_000
+
+
+def test_run_one_records_what_run_scenario_records():
+    """run_one records the last iteration's span outputs only (STUDY_RECORDING); reference:
+    the record reduced from run_scenario of the same scenario with everything recorded
+    (the defaults), fresh bridge. Every value equal to 1e-12 relative (span maxima, DAFs,
+    the decimated histories), the counts and the warnings equal."""
+    from bridgedyn.inputs.scenario import load_scenario
+    from bridgedyn.run import run_scenario
+    from bridgedyn.study import plan_study
+    from bridgedyn.study.execute import run_one
+
+    plan = plan_study({"base": "straight-beam", "seed": 3,
+                       "overrides": {"analysis.integrator": "modal"},
+                       "grid": {"analysis.speeds_kmh": [70]}})
+    spec = plan.runs[0]
+    data = {**plan.scenario(spec), "seed": spec.seed}
+    rec = run_one(plan.scenario(spec), spec.speed_kmh, spec.seed, history_points=64)
+    run = run_scenario(load_scenario(data).with_speeds([spec.speed_kmh])).runs[0]
+    ref = {**_speed_run_values(run), **_histories(run, 64)}
+    assert run.final.outputs == "all" and len(run.iterations) >= 2
+    assert rec.keys() == ref.keys()
+    for k, a in ref.items():
+        b = rec[k]
+        if isinstance(a, np.ndarray):
+            assert a.shape == b.shape, k
+            assert np.max(np.abs(a - b)) <= 1e-12 * np.max(np.abs(a)), k
+        elif isinstance(a, float):
+            assert b == pytest.approx(a, rel=1e-12), k
+        else:
+            assert a == b, k

@@ -21,6 +21,7 @@ from bridgedyn.coupling.options import (
     IntegrationOptions,
     IterationOptions,
     LoadOptions,
+    RecordingOptions,
 )
 from bridgedyn.coupling.path import Lane, VehiclePath
 from bridgedyn.coupling.placement import LOAD_MODES
@@ -54,6 +55,7 @@ __all__ = [
     "LoadOptions",
     "PierResponses",
     "PreparedBridge",
+    "RecordingOptions",
     "SpanEnvelopes",
     "SpeedRun",
     "SpeedSetup",

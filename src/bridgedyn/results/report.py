@@ -326,12 +326,12 @@ def _iteration_record(summary: dict[str, Any]) -> str:
                          "F_z spectrum peak [Hz]": it["spectrum_peak_hz"],
                          "bridge outputs": _OUTPUTS.get(it.get("outputs", "all"), "?"),
                          "warnings": "; ".join(it["warnings"]) or "—"})
+    converged = "; ".join(f"{r['speed_kmh']:g} km/h {'yes' if r['converged'] else 'NO'} in "
+                          f"{r['n_iterations']}" for r in summary["runs"])
     note = ("Deviation of eq. 10 against the previous iteration; iteration 1 is the rigid "
             "deck. Bridge outputs: what the iteration's bridge transient recorded "
             "(analysis.recorded_iterations, analysis.outputs); an iteration not recorded "
-            "ran it for the eq. 9 read-outs only. Converged: " + "; ".join(f"{r['speed_kmh']:g} km/h "
-                                            f"{'yes' if r['converged'] else 'NO'} in "
-                                            f"{r['n_iterations']}" for r in summary["runs"]))
+            "ran it for the eq. 9 read-outs only. Converged: " + converged)
     return _section("iterations", "Iteration record",
                     dict_table("Iterations", rows, note).to_html())
 
