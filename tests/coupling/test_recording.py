@@ -177,3 +177,33 @@ def test_figures_and_tables_of_a_run_recording_the_last_iteration_only(beam_runs
     row = tables.table5([run], reference=False).rows[0]
     assert row[2:4] == (tables.NOT_RECORDED, tables.NOT_RECORDED)
     assert row[4] != tables.NOT_RECORDED
+
+
+def test_the_console_says_which_iterations_recorded_the_bridge_outputs(beam_runs):
+    """bridgedyn run's line: nothing when everything is recorded, else the iterations
+    recorded per speed and the keys that chose them."""
+    from types import SimpleNamespace
+
+    from bridgedyn.cli.run import recording_lines
+
+    sc = load_scenario("straight-beam")
+    assert recording_lines(SimpleNamespace(runs=[beam_runs["all"]], scenario=sc)) == []
+    study = sc.with_analysis(recorded_iterations="last", outputs="spans")
+    (line,) = recording_lines(SimpleNamespace(runs=[beam_runs["study"]], scenario=study))
+    assert line == ("bridge outputs recorded (span outputs only) in iteration(s) 3 of 3 at "
+                    "80 km/h; the others ran for the eq. 9 read-outs only "
+                    "(analysis.recorded_iterations = 'last', analysis.outputs = 'spans')")
+
+
+def test_span_outputs_started_from_self_weight_equal_the_complete_record():
+    """start_from = "self-weight" adds the self-weight outputs of the rows recorded: with
+    outputs = "spans" the span maxima and histories equal those of "all" (1e-12)."""
+    sc = load_scenario("straight-beam").with_speeds([60.0]).with_analysis(
+        integrator="modal", start_from="self-weight", recorded_iterations="last")
+    bridge = prepare_bridge(sc)
+    full = run_scenario(sc, bridge=bridge).runs[0].final
+    spans = run_scenario(sc.with_analysis(outputs="spans"), bridge=bridge).runs[0].final
+    for f in SPANS:
+        np.testing.assert_allclose(getattr(spans, f), getattr(full, f), rtol=1e-12, atol=0)
+    a, b = full.histories.moment_vertical, spans.histories.moment_vertical
+    assert np.max(np.abs(a - b)) <= 1e-12 * np.max(np.abs(a))

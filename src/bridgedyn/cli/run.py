@@ -211,22 +211,24 @@ def integration_lines(result) -> list[str]:
 
 
 def recording_lines(result) -> list[str]:
-    """Which iterations recorded the bridge's outputs, when some did not (one line per
-    speed; none when every iteration recorded all its outputs)."""
-    words = {"all": "", "spans": " (span outputs only)"}
-    lines = []
-    for r in result.runs:
-        its = r.iterations
-        kept = [it for it in its if getattr(it, "outputs", "all") != "none"]
-        if len(kept) == len(its) and all(it.outputs == "all" for it in kept):
-            continue
-        which = " and ".join(str(it.index) for it in kept) or "none"
-        others = ("" if len(kept) == len(its)
-                  else "; the others ran for the eq. 9 read-outs only")
-        lines.append(f"{r.speed_kmh:g} km/h: bridge outputs recorded in iteration(s) {which} "
-                     f"of {len(its)}{words.get(kept[-1].outputs if kept else 'all', '')}"
-                     f"{others} (analysis.recorded_iterations, analysis.outputs)")
-    return lines
+    """Which iterations recorded the bridge's outputs, when some did not or recorded the
+    span outputs only: one line (none when every iteration recorded everything)."""
+    runs = result.runs
+    its = [it for r in runs for it in r.iterations]
+    if all(getattr(it, "outputs", "all") == "all" for it in its):
+        return []
+    per_speed = []
+    for r in runs:
+        kept = [str(it.index) for it in r.iterations if it.outputs != "none"]
+        per_speed.append(f"{' and '.join(kept) or 'none'} of {len(r.iterations)} at "
+                         f"{r.speed_kmh:g} km/h")
+    spans = " (span outputs only)" if any(it.outputs == "spans" for it in its) else ""
+    others = ("; the others ran for the eq. 9 read-outs only"
+              if any(it.outputs == "none" for it in its) else "")
+    a = result.scenario.analysis
+    return [f"bridge outputs recorded{spans} in iteration(s) {', '.join(per_speed)}{others} "
+            f"(analysis.recorded_iterations = {a.recorded_iterations!r}, "
+            f"analysis.outputs = {a.outputs!r})"]
 
 
 def _tables(result, reference: bool):

@@ -29,6 +29,7 @@ from bridgedyn.coupling.results import (
     StationHistories,
     SupportReactions,
 )
+from bridgedyn.errors import InputError
 from bridgedyn.solvers.recorder import OutputRecorder
 
 
@@ -294,7 +295,7 @@ class Outputs:
         if which == "all":
             return self
         if which != "spans":
-            raise ValueError(which)
+            raise InputError("analysis.outputs", which, "'all' or 'spans'")
         return self._spans
 
     @cached_property

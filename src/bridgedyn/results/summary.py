@@ -22,8 +22,9 @@ Schema (every key always present; NaN and missing values are ``null``)::
           "index", "deviation_percent",          # null for the first
           "time_deviation_percent",              # relative L2 change of F(t); null for the first
           "spectrum_peak_hz", "warnings": [str],
+          "outputs",                             # "all", "spans" or "none" (not recorded)
           "spans": [{"span", "max_displacement_m", "max_positive_moment_kNm",
-                     "min_moment_kNm", "max_torsion_kNm"}]}],
+                     "min_moment_kNm", "max_torsion_kNm"}]}],   # null where not recorded
         "spans": [{"span", "crawl_max_displacement_m", "crawl_max_positive_moment_kNm",
                    "daf_displacement", "daf_moment", "daf_negative_moment",
                    "daf_torsion", "max_acceleration_m_s2", "max_shear_kN",
