@@ -207,3 +207,29 @@ def test_span_outputs_started_from_self_weight_equal_the_complete_record():
         np.testing.assert_allclose(getattr(spans, f), getattr(full, f), rtol=1e-12, atol=0)
     a, b = full.histories.moment_vertical, spans.histories.moment_vertical
     assert np.max(np.abs(a - b)) <= 1e-12 * np.max(np.abs(a))
+
+
+def test_read_out_only_and_span_transients_keep_their_output_maps(monkeypatch):
+    """The span outputs and the read-outs need the same DOFs (every deck DOF): their modal
+    output maps (the residual flexibility, a K solve per loaded DOF) are solved once per
+    bridge, not again at every switch between a read-out-only and a recorded transient."""
+    from bridgedyn.solvers.modal_superposition import ModalSuperposition
+
+    calls = []
+    original = ModalSuperposition.residual_flexibility
+
+    def counted(self, D, S):
+        calls.append(D.size)
+        return original(self, D, S)
+
+    monkeypatch.setattr(ModalSuperposition, "residual_flexibility", counted)
+    sc = load_scenario("straight-beam").with_speeds([80.0]).with_analysis(
+        integrator="modal", recorded_iterations="last", outputs="spans")
+    bridge = prepare_bridge(sc)
+    first = run_scenario(sc, bridge=bridge).runs[0]
+    n_first = len(calls)
+    again = run_scenario(sc, bridge=bridge).runs[0]
+    assert len(first.iterations) == 3 and 1 <= n_first <= 2
+    assert len(calls) == n_first
+    np.testing.assert_array_equal(again.final.span_max_displacement,
+                                  first.final.span_max_displacement)
