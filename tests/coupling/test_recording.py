@@ -112,11 +112,13 @@ def test_span_outputs_equal_the_complete_record_and_leave_the_rest_absent(beam_r
     assert run.pier_responses is None
 
 
-def test_the_coupled_method_records_its_one_iteration():
+@pytest.mark.parametrize("integrator", ["modal", "newmark"])
+def test_the_coupled_method_records_its_one_iteration(integrator):
     """The coupled run has one iteration, always recorded (the last), with the outputs
-    asked: "spans" gives the same span maxima as "all" (1e-12) and no deck envelopes."""
+    asked: "spans" gives the same span maxima as "all" (1e-12) and no deck envelopes, on
+    the modal bridge (recorded after the loop) and on the full model (in the loop)."""
     sc = load_scenario("straight-beam").with_speeds([80.0]).with_analysis(
-        method="coupled", integrator="modal", recorded_iterations="last")
+        method="coupled", integrator=integrator, recorded_iterations="last")
     bridge = prepare_bridge(sc)
     full = run_scenario(sc, bridge=bridge).runs[0].final
     spans = run_scenario(sc.with_analysis(outputs="spans"), bridge=bridge).runs[0].final

@@ -20,9 +20,12 @@ from bridgedyn.run import run_scenario
 
 def _scenarios(folder, method: str, load_mode: str):
     native = tomllib.loads(text("straight-beam"))
-    native["analysis"].update(speeds_kmh=[80.0], method=method, load_mode=load_mode)
+    # Every iteration is compared: every iteration records its outputs.
+    native["analysis"].update(speeds_kmh=[80.0], method=method, load_mode=load_mode,
+                              recorded_iterations="all")
     imported = tomllib.loads(text("straight-beam"))
-    imported["analysis"].update(speeds_kmh=[80.0], method=method, load_mode=load_mode)
+    imported["analysis"].update(speeds_kmh=[80.0], method=method, load_mode=load_mode,
+                                recorded_iterations="all")
     imported["bridge"] = {
         "matrices": {"stiffness": str(folder / "K.mtx"), "mass": str(folder / "M.mtx"),
                      "dofs": str(folder / "dofs.csv"), "deck": str(folder / "deck.csv")},

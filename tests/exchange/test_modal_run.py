@@ -96,6 +96,9 @@ def test_every_method_on_the_straight_beam_from_its_modes(tmp_path, method, load
                      "span_max_torsion"):
             np.testing.assert_allclose(getattr(a, name), getattr(b, name), rtol=1e-8)
         np.testing.assert_allclose(a.contact_forces, b.contact_forces, rtol=1e-8, atol=1e-8)
+        assert a.outputs == b.outputs
+        if not b.recorded:        # an intermediate iteration: the eq. 9 read-outs only
+            continue
         np.testing.assert_allclose(a.histories.vertical_displacement,
                                    b.histories.vertical_displacement, rtol=1e-8, atol=1e-12)
         np.testing.assert_allclose(a.histories.moment_vertical, b.histories.moment_vertical,
