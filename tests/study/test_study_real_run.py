@@ -1,5 +1,7 @@
 """The default run function: reduction of a SpeedRun, and the end-to-end run on examples."""
 
+import os
+
 import numpy as np
 import pytest
 
@@ -124,3 +126,21 @@ def test_run_one_records_what_run_scenario_records():
             assert b == pytest.approx(a, rel=1e-12), k
         else:
             assert a == b, k
+
+
+def test_local_workers_keep_glibc_allocator_thresholds(monkeypatch):
+    """Dask's nanny default MALLOC_TRIM_THRESHOLD_=65536 makes every array above 128 KiB a
+    fresh mmap (measured: a paper-case run 0.93-1.09 s instead of 0.64-0.65 s); the local
+    cluster's workers start without it, with one BLAS thread."""
+    from distributed import Client
+
+    from bridgedyn.study.execute import local_cluster
+
+    # Another cluster of this process may have set it in os.environ (the nanny exports its
+    # pre-spawn environment to its own process), which a new worker would inherit.
+    monkeypatch.delenv("MALLOC_TRIM_THRESHOLD_", raising=False)
+    with local_cluster(1) as cluster, Client(cluster) as client:
+        env = client.run(lambda: {k: os.environ.get(k) for k in
+                                  ("MALLOC_TRIM_THRESHOLD_", "OPENBLAS_NUM_THREADS")})
+    (worker_env,) = env.values()
+    assert worker_env == {"MALLOC_TRIM_THRESHOLD_": None, "OPENBLAS_NUM_THREADS": "1"}

@@ -39,6 +39,14 @@ from bridgedyn.threads import SINGLE_THREAD_ENV
 
 RunFunction = Callable[..., dict[str, Any]]
 
+#: Environment of the local workers' allocator: Dask's nanny sets
+#: ``MALLOC_TRIM_THRESHOLD_=65536`` by default, which also freezes glibc's mmap threshold at
+#: 128 KiB, so every array of a run above it is a fresh mmap, zero-filled page by page, and
+#: unmapped when freed: a paper-case run took 0.93-1.09 s with it against 0.64-0.65 s
+#: without (the same process, 30 runs, median). None unsets it (Dask's convention); a value
+#: the user sets in the environment is kept.
+WORKER_MALLOC_ENV: dict[str, str | None] = {"MALLOC_TRIM_THRESHOLD_": None}
+
 #: What :func:`run_one` records of a run: the last iteration's span outputs and station
 #: histories only (its record is the same as with everything recorded, to round-off).
 STUDY_RECORDING = {"recorded_iterations": "last", "outputs": "spans"}
@@ -211,13 +219,15 @@ def local_cluster(n_workers: int | None = None) -> Iterator[Any]:
     """A local Dask cluster of single-threaded worker processes (one per core by default).
 
     BLAS is limited to one thread per worker (:data:`SINGLE_THREAD_ENV`, set
-    before each worker process starts), so that n workers use n cores.
+    before each worker process starts), so that n workers use n cores, and the
+    workers keep glibc's own allocator thresholds (:data:`WORKER_MALLOC_ENV`).
     """
     import dask
     from distributed import LocalCluster
 
     n = n_workers or os.cpu_count() or 1
-    environ = {**dask.config.get("distributed.nanny.pre-spawn-environ", {}), **SINGLE_THREAD_ENV}
+    environ = {**dask.config.get("distributed.nanny.pre-spawn-environ", {}), **SINGLE_THREAD_ENV,
+               **WORKER_MALLOC_ENV}
     with dask.config.set({"distributed.nanny.pre-spawn-environ": environ}), \
             LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
                          dashboard_address=":0") as cluster:
