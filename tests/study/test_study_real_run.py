@@ -1,5 +1,7 @@
 """The default run function: reduction of a SpeedRun, and the end-to-end run on examples."""
 
+import os
+
 import numpy as np
 import pytest
 
@@ -93,3 +95,52 @@ def test_paper_bridge_speed_study_one_command(tmp_path, capsys):
     assert "180 runs planned" in capsys.readouterr().out
     assert main(["study-report", str(tmp_path / "out")]) == 0
     assert (tmp_path / "out" / "report" / "daf-speed-moment.png").stat().st_size > 10_000
+
+
+def test_run_one_records_what_run_scenario_records():
+    """run_one records the last iteration's span outputs only (STUDY_RECORDING); reference:
+    the record reduced from run_scenario of the same scenario with everything recorded
+    (the defaults), fresh bridge. Every value equal to 1e-12 relative (span maxima, DAFs,
+    the decimated histories), the counts and the warnings equal."""
+    from bridgedyn.inputs.scenario import load_scenario
+    from bridgedyn.run import run_scenario
+    from bridgedyn.study import plan_study
+    from bridgedyn.study.execute import run_one
+
+    plan = plan_study({"base": "straight-beam", "seed": 3,
+                       "overrides": {"analysis.integrator": "modal"},
+                       "grid": {"analysis.speeds_kmh": [70]}})
+    spec = plan.runs[0]
+    data = {**plan.scenario(spec), "seed": spec.seed}
+    rec = run_one(plan.scenario(spec), spec.speed_kmh, spec.seed, history_points=64)
+    run = run_scenario(load_scenario(data).with_speeds([spec.speed_kmh])).runs[0]
+    ref = {**_speed_run_values(run), **_histories(run, 64)}
+    assert run.final.outputs == "all" and len(run.iterations) >= 2
+    assert rec.keys() == ref.keys()
+    for k, a in ref.items():
+        b = rec[k]
+        if isinstance(a, np.ndarray):
+            assert a.shape == b.shape, k
+            assert np.max(np.abs(a - b)) <= 1e-12 * np.max(np.abs(a)), k
+        elif isinstance(a, float):
+            assert b == pytest.approx(a, rel=1e-12), k
+        else:
+            assert a == b, k
+
+
+def test_local_workers_keep_glibc_allocator_thresholds(monkeypatch):
+    """Dask's nanny default MALLOC_TRIM_THRESHOLD_=65536 makes every array above 128 KiB a
+    fresh mmap (measured: a paper-case run 0.93-1.09 s instead of 0.64-0.65 s); the local
+    cluster's workers start without it, with one BLAS thread."""
+    from distributed import Client
+
+    from bridgedyn.study.execute import local_cluster
+
+    # Another cluster of this process may have set it in os.environ (the nanny exports its
+    # pre-spawn environment to its own process), which a new worker would inherit.
+    monkeypatch.delenv("MALLOC_TRIM_THRESHOLD_", raising=False)
+    with local_cluster(1) as cluster, Client(cluster) as client:
+        env = client.run(lambda: {k: os.environ.get(k) for k in
+                                  ("MALLOC_TRIM_THRESHOLD_", "OPENBLAS_NUM_THREADS")})
+    (worker_env,) = env.values()
+    assert worker_env == {"MALLOC_TRIM_THRESHOLD_": None, "OPENBLAS_NUM_THREADS": "1"}

@@ -164,7 +164,7 @@ def _run_and_write(sc, scenario, out: Path, speeds, no_figures: bool, quiet: boo
         for r in result.runs:
             note = getattr(r, "dt_note", "")
             console.print(Text(f"{r.speed_kmh:g} km/h: " + (note or f"dt = {r.dt:.3g} s")))
-        for line in integration_lines(result):
+        for line in integration_lines(result) + recording_lines(result):
             console.print(Text(line))
         a = sc.analysis.acceleration_m_s2
         if a != 0.0:
@@ -208,6 +208,27 @@ def integration_lines(result) -> list[str]:
     if len({line for *_, line in lines}) == 1:
         return [lines[0][2]] if lines and lines[0][2] else []
     return [f"{label}{v:g} km/h: {line}" for label, v, line in lines if line]
+
+
+def recording_lines(result) -> list[str]:
+    """Which iterations recorded the bridge's outputs, when some did not or recorded the
+    span outputs only: one line (none when every iteration recorded everything)."""
+    runs = result.runs
+    its = [it for r in runs for it in r.iterations]
+    if all(getattr(it, "outputs", "all") == "all" for it in its):
+        return []
+    per_speed = []
+    for r in runs:
+        kept = [str(it.index) for it in r.iterations if it.outputs != "none"]
+        per_speed.append(f"{' and '.join(kept) or 'none'} of {len(r.iterations)} at "
+                         f"{r.speed_kmh:g} km/h")
+    spans = " (span outputs only)" if any(it.outputs == "spans" for it in its) else ""
+    others = ("; the others ran for the eq. 9 read-outs only"
+              if any(it.outputs == "none" for it in its) else "")
+    a = result.scenario.analysis
+    return [f"bridge outputs recorded{spans} in iteration(s) {', '.join(per_speed)}{others} "
+            f"(analysis.recorded_iterations = {a.recorded_iterations!r}, "
+            f"analysis.outputs = {a.outputs!r})"]
 
 
 def _tables(result, reference: bool):

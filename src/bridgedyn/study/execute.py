@@ -39,6 +39,18 @@ from bridgedyn.threads import SINGLE_THREAD_ENV
 
 RunFunction = Callable[..., dict[str, Any]]
 
+#: Environment of the local workers' allocator: Dask's nanny sets
+#: ``MALLOC_TRIM_THRESHOLD_=65536`` by default, which also freezes glibc's mmap threshold at
+#: 128 KiB, so every array of a run above it is a fresh mmap, zero-filled page by page, and
+#: unmapped when freed: a paper-case run took 0.93-1.09 s with it against 0.64-0.65 s
+#: without (the same process, 30 runs, median). None unsets it (Dask's convention); a value
+#: the user sets in the environment is kept.
+WORKER_MALLOC_ENV: dict[str, str | None] = {"MALLOC_TRIM_THRESHOLD_": None}
+
+#: What :func:`run_one` records of a run: the last iteration's span outputs and station
+#: histories only (its record is the same as with everything recorded, to round-off).
+STUDY_RECORDING = {"recorded_iterations": "last", "outputs": "spans"}
+
 
 @dataclass(frozen=True)
 class StudyProgress:
@@ -120,7 +132,9 @@ def run_one(scenario_dict: dict[str, Any], speed_kmh: float, seed: int, *,
 
     The bridge is prepared once per process and kept for the next runs on it
     (:func:`bridgedyn.study.bridge_cache.cached_bridge`): a worker builds nothing for
-    them but the run's own road, vehicle and transient.
+    them but the run's own road, vehicle and transient. The run records only what the
+    record holds (:data:`STUDY_RECORDING`: the last iteration's span outputs and station
+    histories; the other iterations give the eq. 9 read-outs only).
 
     Parameters
     ----------
@@ -145,6 +159,9 @@ def run_one(scenario_dict: dict[str, Any], speed_kmh: float, seed: int, *,
     data = dict(scenario_dict)
     data["seed"] = int(seed)
     scenario = load_scenario(data).with_speeds([float(speed_kmh)])
+    # The record needs the last iteration's span maxima (and histories), not every
+    # iteration's envelopes of every output: the same numbers, fewer recorded.
+    scenario = scenario.with_analysis(**STUDY_RECORDING)
     result = run_scenario(scenario, bridge=cached_bridge(scenario))
     run = result.runs[0]
     rec = _speed_run_values(run)
@@ -202,13 +219,15 @@ def local_cluster(n_workers: int | None = None) -> Iterator[Any]:
     """A local Dask cluster of single-threaded worker processes (one per core by default).
 
     BLAS is limited to one thread per worker (:data:`SINGLE_THREAD_ENV`, set
-    before each worker process starts), so that n workers use n cores.
+    before each worker process starts), so that n workers use n cores, and the
+    workers keep glibc's own allocator thresholds (:data:`WORKER_MALLOC_ENV`).
     """
     import dask
     from distributed import LocalCluster
 
     n = n_workers or os.cpu_count() or 1
-    environ = {**dask.config.get("distributed.nanny.pre-spawn-environ", {}), **SINGLE_THREAD_ENV}
+    environ = {**dask.config.get("distributed.nanny.pre-spawn-environ", {}), **SINGLE_THREAD_ENV,
+               **WORKER_MALLOC_ENV}
     with dask.config.set({"distributed.nanny.pre-spawn-environ": environ}), \
             LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
                          dashboard_address=":0") as cluster:
