@@ -87,14 +87,6 @@ class PreparedBridge:
         and the modal integrator's residual flexibility): solved once per bridge."""
         return {}
 
-    @cached_property
-    def readout_integrator_cache(self) -> dict:
-        """:attr:`integrator_cache` of the transients that record the eq. 9 read-outs only
-        (:meth:`SpeedSetup.bridge_response`): their output maps have the DOF set of the span
-        outputs (every deck DOF), and the modal integrator keys its maps by the DOFs and the
-        loads, so in one cache each would replace the other at every switch."""
-        return {}
-
     def rayleigh(self):
         """Rayleigh damping ``(C, a0, a1)`` fitted on the bridge's damping modes."""
         return self.bridge.rayleigh(self.modes(max(self.bridge.damping_modes)))

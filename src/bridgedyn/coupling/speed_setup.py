@@ -13,7 +13,6 @@ forms the DAFs and returns the speed's :class:`SpeedRun`. Units: m, s, kN, kN·m
 
 from __future__ import annotations
 
-import copy
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -292,19 +291,7 @@ class SpeedSetup:
             rec = self.recorded_outputs.recorder(F.shape[1], self.readouts)
             return self.integrator.run_recorded(F, rec)
         rec = self.outputs.readout_recorder(F.shape[1], self.readouts)
-        return self._readout_integrator.run_recorded(F, rec)
-
-    @cached_property
-    def _readout_integrator(self):
-        """:attr:`integrator` with the cache of the read-out-only transients
-        (:attr:`PreparedBridge.readout_integrator_cache`; an integrator without a cache of
-        output maps is :attr:`integrator` itself)."""
-        integrator = self.integrator
-        if not isinstance(getattr(integrator, "_cache", None), dict):
-            return integrator
-        own = copy.copy(integrator)
-        own._cache = self.prepared.readout_integrator_cache
-        return own
+        return self.integrator.run_recorded(F, rec)
 
     def record(self, index: int, deviation, road, forces, deck_forces, response,
                bridge_warnings=(), time_deviation=None, vehicle_acceleration=None,

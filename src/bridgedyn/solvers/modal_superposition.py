@@ -340,24 +340,44 @@ class ModalSuperposition:
 
     def _output_maps(self, recorder: OutputRecorder, S: np.ndarray) -> OutputMaps | None:
         """``O_D Φ_D``, ``O_D R_DS`` and ``R_DS`` (None without correction), kept in the
-        cache while the outputs, the loaded DOFs and the modes stay the same (every
-        iteration of a speed; every speed with a shared cache)."""
+        cache per output operator while the outputs, the loaded DOFs and the modes stay the
+        same (every iteration of a speed; every speed with a shared cache). Several output
+        sets (e.g. every output, and the eq. 9 read-outs alone) each keep their own maps and
+        share one residual flexibility (:meth:`_residual_rows`)."""
         D = recorder.dofs
         correct = self.static_correction and S.size > 0
         if not (recorder.fixed_D.shape[0] or (correct and recorder.readouts)):
             return None
-        key = ("output maps", D.tobytes(), S.tobytes(), correct, self.omega.tobytes())
+        key = ("output maps", id(recorder.fixed), D.tobytes(), S.tobytes(), correct,
+               self.omega.tobytes())
         entry = self._cache.get(key)
-        if entry is None or entry[0] is not recorder.fixed or not (
-                entry[1] is self.phi or np.array_equal(entry[1], self.phi)):
+        if entry is None or entry[0] is not recorder.fixed or not self._same_modes(entry[1]):
             fixed_D = recorder.fixed_D
             A = np.asarray(fixed_D @ self.phi[D]) if fixed_D.shape[0] \
                 else np.zeros((0, self.omega.size))
-            R_DS = self.residual_flexibility(D, S) if correct else None
+            R_DS = self._residual_rows(D, S) if correct else None
             B = np.asarray(fixed_D @ R_DS) if correct else None
             entry = (recorder.fixed, self.phi, OutputMaps(A, B, R_DS))
             self._cache[key] = entry
         return entry[2]
+
+    def _same_modes(self, phi) -> bool:
+        return phi is self.phi or np.array_equal(phi, self.phi)
+
+    def _residual_rows(self, D: np.ndarray, S: np.ndarray) -> np.ndarray:
+        """``R[D, S]`` (:meth:`residual_flexibility`), solved once for the loaded DOFs S: the
+        rows of a DOF set within one solved before (sorted D) are taken from it."""
+        key = ("residual flexibility", S.tobytes(), self.omega.tobytes())
+        entry = self._cache.get(key)
+        if entry is not None and self._same_modes(entry[1]):
+            D_all, R = entry[0], entry[2]
+            pos = np.minimum(np.searchsorted(D_all, D), max(D_all.size - 1, 0))
+            if D_all.size and np.array_equal(D_all[pos], D):
+                return np.ascontiguousarray(R[pos])
+        R = self.residual_flexibility(D, S)
+        if entry is None or D.size >= entry[0].size:
+            self._cache[key] = (D.copy(), self.phi, R)
+        return R
 
     def _run_stepwise(self, force, n_steps, q0, qd0, dofs, observer) -> TimeHistory:
         get = load_getter(force, self.n)
