@@ -42,10 +42,36 @@ def block_ends(n_t: int, length: int = LEVELS[0]) -> np.ndarray:
 
 
 @nb.njit(cache=True, fastmath=FAST)
-def chord_residuals(X, bounds, out):
-    """``out[k, j] = max_t |X[t, j] − chord_j(t)|`` over ``bounds[k] ≤ t ≤ bounds[k+1]``."""
+def chord_residuals(X, bounds, out, xmax):
+    """``out[k, j] = max_t |X[t, j] − chord_j(t)|`` over ``bounds[k] ≤ t ≤ bounds[k+1]``,
+    and ``xmax[j] = max(xmax[j], max_t |X[t, j]|)`` over every row of X, in one sweep of X
+    (the rows outside the blocks, none when the chunks are aligned, apart)."""
+    nc = X.shape[1]
     for k in range(bounds.size - 1):
-        _residual(X, bounds[k], bounds[k + 1], out[k])
+        a, b = bounds[k], bounds[k + 1]
+        o = out[k]
+        for j in range(nc):
+            o[j] = 0.0
+        inv = 1.0 / (b - a) if b > a else 0.0
+        for t in range(a if k == 0 else a + 1, b + 1):
+            w = (t - a) * inv
+            inner = a < t < b
+            for j in range(nc):
+                x = X[t, j]
+                v = abs(x)
+                if v > xmax[j]:
+                    xmax[j] = v
+                if inner:
+                    d = abs(x - (X[a, j] + w * (X[b, j] - X[a, j])))
+                    if d > o[j]:
+                        o[j] = d
+    lo, hi = (bounds[0], bounds[bounds.size - 1] + 1) if bounds.size > 1 else (0, 0)
+    for t in range(X.shape[0]):
+        if t < lo or t >= hi:
+            for j in range(nc):
+                v = abs(X[t, j])
+                if v > xmax[j]:
+                    xmax[j] = v
 
 
 @nb.njit(cache=True)
@@ -111,16 +137,6 @@ def select_pairs(ub, thr, first, stage):
                             pairs[fill[k], 1] = s
                             fill[k] += 1
     return pairs, count
-
-
-@nb.njit(cache=True)
-def column_abs_max(X, out):
-    """``out[j] = max(out[j], max_t |X[t, j]|)`` (no temporary of X's size)."""
-    for t in range(X.shape[0]):
-        for j in range(X.shape[1]):
-            v = abs(X[t, j])
-            if v > out[j]:
-                out[j] = v
 
 
 @nb.njit(cache=True, fastmath=FAST)

@@ -93,6 +93,8 @@ class RecordedTransient:
         self.keep = 2 * self.m * self.n_t * 8 <= KEEP_BYTES
         self._kept: list = []
         self._marks: list = []           # each chunk's starting state (first pass)
+        self._held: dict = {}            # chunks computed by a replay, for the next one
+        self._held_bytes = 0
         self._buffers = None
         b, a, _ = ms._lag
         self.E, self.b0, self.b1 = -float(a[1]), float(b[0]), float(b[1])
@@ -128,7 +130,7 @@ class RecordedTransient:
             plan.append((t_start, t_stop, t_end))
         return plan
 
-    def chunks(self, wanted=None):
+    def chunks(self, wanted=None, rates=None, hold=False):
         """(first step, Q, R) of each time chunk; Q (rows, m) holds q at the steps
         ``first .. first + rows − 1`` (the last row is the next chunk's first), R the rates
         of the rate rows' states there: q'' of the modal equations, or (``rates="second
@@ -136,8 +138,11 @@ class RecordedTransient:
         takes it of Newmark's displacements). Kept chunks are replayed; otherwise the
         recurrence runs again (the same numbers) from the state kept at each chunk's start
         by the first pass, and only for the chunks ``wanted`` (bool per chunk; None:
-        every chunk). Without kept states, Q and R are views of buffers that the next
-        chunk overwrites."""
+        every chunk); ``rates`` (bool per chunk; None: every chunk): the chunks whose second
+        difference is needed (R is None in the others). With ``hold``, a replay also keeps
+        copies of the chunks it computes (within :data:`KEEP_BYTES`) for the next replay,
+        which takes them instead of computing them a third time. Without kept states, Q
+        and R are views of buffers that the next chunk overwrites."""
         plan = self._plan()
         if self._kept:
             yield from (item for i, item in enumerate(self._kept)
@@ -165,6 +170,9 @@ class RecordedTransient:
                 self._marks.append((state.copy(), carry_q, carry_a, before))
             elif wanted is not None and not wanted[i]:
                 continue
+            elif i in self._held:
+                yield self._from_held(i, rates is None or rates[i], Abuf)
+                continue
             else:
                 state0, carry_q, carry_a, before = self._marks[i]
                 state = state0.copy()
@@ -185,7 +193,10 @@ class RecordedTransient:
             carry_q = Q[t_stop - t_start:].copy()
             carry_a = None if second else A[t_stop - t_start:].copy()
             rows = t_stop - t_start + 1
-            if second:
+            if second and rates is not None and not rates[i]:
+                R = None
+                before = Q[rows - 2].copy()
+            elif second:
                 R = np.empty((rows, m)) if self.keep else Abuf[:rows]
                 second_difference(Q, Q[0] if before is None else before, t_start, rows, n_t,
                                   h2, R)
@@ -195,7 +206,23 @@ class RecordedTransient:
             item = (t_start, Q[:rows], R)
             if self.keep:
                 self._kept.append(item)
+            elif hold and not first and self._held_bytes + 2 * Q.nbytes <= KEEP_BYTES:
+                self._held[i] = (Q.copy(), None if R is None else R.copy())
+                self._held_bytes += 2 * Q.nbytes
             yield item
+
+    def _from_held(self, i, with_rates, Rbuf):
+        """(first step, Q, R) of the held chunk i (its second difference now if it was not
+        computed when held and is wanted now)."""
+        t_start, t_stop, _ = self._plan()[i]
+        Q, R = self._held.pop(i)
+        rows = t_stop - t_start + 1
+        if R is None and with_rates:
+            before = self._marks[i][3]
+            R = Rbuf[:rows]
+            second_difference(Q, Q[0] if before is None else before, t_start, rows, self.n_t,
+                              self.ms.dt ** 2, R)
+        return t_start, Q[:rows], R
 
     # ---------------------------------------------------------------- run
     def run(self) -> Recorded:
@@ -212,7 +239,8 @@ class RecordedTransient:
         rate_hist = np.empty((rec.rate_history.size, n_t))
         reads = [np.empty((r.weights.shape[2], n_t)) for r in rec.readouts]
         read_args = self._readout_args()
-        for t_start, Q, Qdd in self.chunks():
+        plan = self._plan()
+        for t_start, Q, Qdd in self.chunks(rates=[self.rates is not None] * len(plan)):
             own = Q.shape[0] - (0 if t_start + Q.shape[0] >= n_t else 1)
             for out, args in zip(reads, read_args, strict=True):
                 readouts(Q[:own], t_start, self.phi_D, *args, out)
@@ -231,15 +259,18 @@ class RecordedTransient:
         for stage in (1, 2):
             for srch in searches:
                 srch.select(stage)
-            wanted = [any(srch.has_pairs(t_start, t_stop - t_start + 1) for srch in searches)
-                      for t_start, t_stop, _ in self._plan()]
+            has = [[srch.has_pairs(t_start, t_stop - t_start + 1) for t_start, t_stop, _ in plan]
+                   for srch in searches]
+            wanted = [any(h) for h in zip(*has, strict=True)]
+            rates = has[-1] if self.rates is not None else [False] * len(plan)
             if any(wanted):
-                for t_start, Q, Qdd in self.chunks(wanted):
+                for t_start, Q, Qdd in self.chunks(wanted, rates, hold=stage == 1):
                     if self.out is not None:
                         self.out.second_pass(t_start, Q)
-                    if self.rates is not None:
+                    if Qdd is not None and self.rates is not None:
                         self.rates.second_pass(t_start, Qdd)
         self._kept, self._marks, self._buffers = [], [], None   # not needed any more
+        self._held, self._held_bytes = {}, 0
         if self.out is None:
             e = np.zeros(0)
             return Recorded(maximum=e, minimum=e, history=history, readouts=tuple(reads),
@@ -323,14 +354,13 @@ class _Search:
         """Block end values and bounds of every row; every step of the dense rows (returned,
         time-major (own, n_dense))."""
         run, maps = self.run, self.maps
-        env.column_abs_max(X, self.xmax)
         bi0, bi1 = self._blocks_in(t_start, X.shape[0])
         last = bi1 == self.n_b
         e_rows = self.ends[bi0:bi1 + (1 if last else 0)] - t_start
         self.E1[bi0:bi0 + e_rows.size] = X[e_rows] @ maps.A.T
         bounds = (self.ends[bi0:bi1 + 1] - t_start).astype(np.int64)
         res = np.empty((bi1 - bi0, X.shape[1]))
-        env.chord_residuals(X, bounds, res)
+        env.chord_residuals(X, bounds, res, self.xmax)
         self.D1[bi0:bi1] = res @ maps.absA.T
         Yd = X[:own] @ self.A_dense.T              # time-major (own, n_dense)
         if self.lag:
