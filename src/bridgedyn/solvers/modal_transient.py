@@ -177,7 +177,10 @@ class RecordedTransient:
                 state0, carry_q, carry_a, before = self._marks[i]
                 state = state0.copy()
             n_rows = t_end - t_start + 1
-            if self.keep:
+            # Held chunks are computed into arrays of their own (no copy of the buffers).
+            held = hold and not first and not self.keep and \
+                self._held_bytes + 2 * n_rows * m * 8 <= KEEP_BYTES
+            if self.keep or held:
                 Q, A = np.empty((n_rows, m)), np.empty((n_rows if not second else 0, m))
             else:
                 Q, A = Qbuf[:n_rows], Abuf[:n_rows if not second else 0]
@@ -197,7 +200,7 @@ class RecordedTransient:
                 R = None
                 before = Q[rows - 2].copy()
             elif second:
-                R = np.empty((rows, m)) if self.keep else Abuf[:rows]
+                R = np.empty((rows, m)) if self.keep or held else Abuf[:rows]
                 second_difference(Q, Q[0] if before is None else before, t_start, rows, n_t,
                                   h2, R)
                 before = Q[rows - 2].copy()
@@ -206,8 +209,8 @@ class RecordedTransient:
             item = (t_start, Q[:rows], R)
             if self.keep:
                 self._kept.append(item)
-            elif hold and not first and self._held_bytes + 2 * Q.nbytes <= KEEP_BYTES:
-                self._held[i] = (Q.copy(), None if R is None else R.copy())
+            elif held:
+                self._held[i] = (Q, R)
                 self._held_bytes += 2 * Q.nbytes
             yield item
 
