@@ -203,6 +203,36 @@ def test_the_refinement_recomputes_only_the_chunks_it_needs(problem, monkeypatch
     _assert_same(again, reference_run(ms, F, _recorder(K.shape[0], n_t)))
 
 
+@pytest.mark.parametrize("rates", ["modal", "second difference"])
+def test_chunks_held_by_the_first_refinement_are_not_computed_again(problem, monkeypatch,
+                                                                    rates):
+    """With room for some states but not all (KEEP_BYTES just below the whole run's), the
+    first refinement pass holds the chunks it computes and the second takes them instead
+    of running the recurrence a third time: fewer recurrence calls than without room, and
+    the record is the kept one (1e-13: the same numbers), second differences computed
+    late (chunks held without them) included."""
+    K, M, md, F, n_t = problem
+    ms = ModalSuperposition(K, M, md, (0.4, 2e-3), 2e-3, rates=rates)
+    kept = ms.run_recorded(F, _recorder(K.shape[0], n_t))
+    recurrence = modal_transient.modal_recurrence
+    monkeypatch.setattr(modal_transient, "CHUNK_STEPS", 256)
+    counts = []
+    for room in (0, 2 * ms.omega.size * n_t * 8 - 8):
+        calls = []
+
+        def counted(*args, calls=calls):
+            calls.append(args[7])
+            recurrence(*args)
+
+        monkeypatch.setattr(modal_transient, "KEEP_BYTES", room)
+        monkeypatch.setattr(modal_transient, "modal_recurrence", counted)
+        _assert_same(ms.run_recorded(F, _recorder(K.shape[0], n_t)), kept, tol=1e-13)
+        counts.append(len(calls))
+    n_chunks = -(-(n_t - 1) // 256)
+    assert counts[1] < counts[0]
+    assert counts[1] <= 2 * n_chunks                # the first pass and one replay at most
+
+
 def test_second_difference_kernel_is_the_recorders_second_difference():
     """The compiled second difference of a chunked history (the complete modal path's
     accelerations) equals :class:`SecondDifference` (the banded Newmark's) bit for bit:
