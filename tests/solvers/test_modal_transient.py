@@ -122,12 +122,14 @@ def test_truncated_modes_with_correction_equal_the_reference(problem, lag):
 
 
 def test_states_recomputed_in_the_second_pass_give_the_same_record(problem, monkeypatch):
-    """Without room to keep the states (KEEP_BYTES = 0) the second pass runs the recurrence
-    again in one pass: the same record (1e-13; the numbers are the same)."""
+    """Without room to keep or hold the states (KEEP_BYTES = HOLD_BYTES = 0) the second
+    pass runs the recurrence again in one pass: the same record (1e-13; the numbers are
+    the same)."""
     K, M, md, F, n_t = problem
     ms = ModalSuperposition(K, M, md, (0.4, 2e-3), 2e-3)
     kept = ms.run_recorded(F, _recorder(K.shape[0], n_t))
     monkeypatch.setattr(modal_transient, "KEEP_BYTES", 0)
+    monkeypatch.setattr(modal_transient, "HOLD_BYTES", 0)
     again = ms.run_recorded(F, _recorder(K.shape[0], n_t))
     _assert_same(again, kept, tol=1e-13)
 
@@ -172,6 +174,7 @@ def test_second_difference_rates_without_kept_states(problem, monkeypatch):
     ms = ModalSuperposition(K, M, md, (0.4, 2e-3), 2e-3, rates="second difference")
     kept = ms.run_recorded(F, _recorder(K.shape[0], n_t))
     monkeypatch.setattr(modal_transient, "KEEP_BYTES", 0)
+    monkeypatch.setattr(modal_transient, "HOLD_BYTES", 0)
     monkeypatch.setattr(modal_transient, "CHUNK_STEPS", 512)
     _assert_same(ms.run_recorded(F, _recorder(K.shape[0], n_t)), kept, tol=1e-13)
 
@@ -193,6 +196,7 @@ def test_the_refinement_recomputes_only_the_chunks_it_needs(problem, monkeypatch
         recurrence(*args)
 
     monkeypatch.setattr(modal_transient, "KEEP_BYTES", 0)
+    monkeypatch.setattr(modal_transient, "HOLD_BYTES", 0)
     monkeypatch.setattr(modal_transient, "CHUNK_STEPS", 256)
     monkeypatch.setattr(modal_transient, "modal_recurrence", counted)
     again = ms.run_recorded(F, _recorder(K.shape[0], n_t))
@@ -206,9 +210,9 @@ def test_the_refinement_recomputes_only_the_chunks_it_needs(problem, monkeypatch
 @pytest.mark.parametrize("rates", ["modal", "second difference"])
 def test_chunks_held_by_the_first_refinement_are_not_computed_again(problem, monkeypatch,
                                                                     rates):
-    """With room for some states but not all (KEEP_BYTES just below the whole run's), the
-    first refinement pass holds the chunks it computes and the second takes them instead
-    of running the recurrence a third time: fewer recurrence calls than without room, and
+    """Without kept states (KEEP_BYTES = 0) but room to hold chunks (HOLD_BYTES), the first
+    pass holds the chunks it computes and the refinement passes take them instead of
+    running the recurrence again: fewer recurrence calls than without room, and
     the record is the kept one (1e-13: the same numbers), second differences computed
     late (chunks held without them) included."""
     K, M, md, F, n_t = problem
@@ -216,21 +220,22 @@ def test_chunks_held_by_the_first_refinement_are_not_computed_again(problem, mon
     kept = ms.run_recorded(F, _recorder(K.shape[0], n_t))
     recurrence = modal_transient.modal_recurrence
     monkeypatch.setattr(modal_transient, "CHUNK_STEPS", 256)
+    monkeypatch.setattr(modal_transient, "KEEP_BYTES", 0)
     counts = []
-    for room in (0, 2 * ms.omega.size * n_t * 8 - 8):
+    for room in (0, 4 * ms.omega.size * n_t * 8):
         calls = []
 
         def counted(*args, calls=calls):
             calls.append(args[7])
             recurrence(*args)
 
-        monkeypatch.setattr(modal_transient, "KEEP_BYTES", room)
+        monkeypatch.setattr(modal_transient, "HOLD_BYTES", room)
         monkeypatch.setattr(modal_transient, "modal_recurrence", counted)
         _assert_same(ms.run_recorded(F, _recorder(K.shape[0], n_t)), kept, tol=1e-13)
         counts.append(len(calls))
     n_chunks = -(-(n_t - 1) // 256)
     assert counts[1] < counts[0]
-    assert counts[1] <= 2 * n_chunks                # the first pass and one replay at most
+    assert counts[1] == n_chunks                    # room for all: the first pass only
 
 
 def test_second_difference_kernel_is_the_recorders_second_difference():

@@ -56,6 +56,13 @@ RATE_LEVELS = (16, 4, 1)
 #: refinement passes recompute them instead (from each chunk's starting state).
 KEEP_BYTES = 256 * 2 ** 20
 
+#: Memory [bytes] of the chunks held from one pass for the later ones when the states are
+#: not kept (whole chunks, the first computed). Measured on the paper case (every mode,
+#: 80 km/h, 60 chunks; 15 Dec 2026, one BLAS thread, the machine shared): 256 MiB (22
+#: chunks) 1.84 -> 1.71 s a transient, 128 MiB 1.80 s; the direct case's peak resident
+#: memory 670 MB without, 930 MB with 256 MiB held: 128 MiB keeps it well below 1 GB.
+HOLD_BYTES = 128 * 2 ** 20
+
 
 class OutputMaps:
     """The dt-independent maps of one output set: ``A = O_D Φ_D``, ``B = O_D R_DS`` and
@@ -140,7 +147,7 @@ class RecordedTransient:
         by the first pass, and only for the chunks ``wanted`` (bool per chunk; None:
         every chunk); ``rates`` (bool per chunk; None: every chunk): the chunks whose second
         difference is needed (R is None in the others). With ``hold``, a pass keeps the
-        chunks it computes (within :data:`KEEP_BYTES`, each in arrays of its own) and the
+        chunks it computes (within :data:`HOLD_BYTES`, each in arrays of its own) and the
         ones it takes from those held for a later pass; without, it takes them and lets
         them go. Without kept states, Q and R are views of buffers that the next chunk
         overwrites."""
@@ -180,7 +187,7 @@ class RecordedTransient:
             n_rows = t_end - t_start + 1
             # Held chunks are computed into arrays of their own (no copy of the buffers).
             held = hold and not self.keep and \
-                self._held_bytes + 2 * n_rows * m * 8 <= KEEP_BYTES
+                self._held_bytes + 2 * n_rows * m * 8 <= HOLD_BYTES
             if self.keep or held:
                 Q, A = np.empty((n_rows, m)), np.empty((n_rows if not second else 0, m))
             else:
