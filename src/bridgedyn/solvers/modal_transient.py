@@ -15,7 +15,8 @@ asked, not the n_outputs × n_steps product:
    extreme (each extreme's most promising block, then the others that can still beat
    it). With few modes the states of the first pass are kept; with many (memory above
    :data:`KEEP_BYTES`) the recurrence runs again (the same numbers) from the state kept
-   at each chunk's start, only over the chunks with blocks to refine.
+   at each chunk's start, only over the chunks with blocks to refine, except for the
+   chunks the first pass held (:data:`HOLD_BYTES`).
 
 Units: those of the integrator (t, kN, m, s).
 """
