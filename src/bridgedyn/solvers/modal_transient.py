@@ -147,10 +147,11 @@ class RecordedTransient:
         recurrence runs again (the same numbers) from the state kept at each chunk's start
         by the first pass, and only for the chunks ``wanted`` (bool per chunk; None:
         every chunk); ``rates`` (bool per chunk; None: every chunk): the chunks whose second
-        difference is needed (R is None in the others). With ``hold``, a pass keeps the
-        chunks it computes (within :data:`HOLD_BYTES`, each in arrays of its own) and the
-        ones it takes from those held for a later pass; without, it takes them and lets
-        them go. Without kept states, Q and R are views of buffers that the next chunk
+        difference is needed (R is None in the others; the first pass computes every
+        chunk's). The first pass holds the chunks it computes first (within
+        :data:`HOLD_BYTES`, each in arrays of its own); a later pass takes them instead of
+        computing them again, and lets them go unless ``hold`` (a pass after it needs
+        them). Without kept states, Q and R are views of buffers that the next chunk
         overwrites."""
         plan = self._plan()
         if self._kept:
@@ -180,14 +181,16 @@ class RecordedTransient:
             elif wanted is not None and not wanted[i]:
                 continue
             elif i in self._held:
-                yield self._from_held(i, rates is None or rates[i], hold, Abuf)
+                rows = t_stop - t_start + 1
+                Q, R = self._held[i] if hold else self._held.pop(i)
+                yield t_start, Q[:rows], R
                 continue
             else:
                 state0, carry_q, carry_a, before = self._marks[i]
                 state = state0.copy()
             n_rows = t_end - t_start + 1
             # Held chunks are computed into arrays of their own (no copy of the buffers).
-            held = hold and not self.keep and \
+            held = first and not self.keep and \
                 self._held_bytes + 2 * n_rows * m * 8 <= HOLD_BYTES
             if self.keep or held:
                 Q, A = np.empty((n_rows, m)), np.empty((n_rows if not second else 0, m))
@@ -223,21 +226,6 @@ class RecordedTransient:
                 self._held_bytes += 2 * Q.nbytes
             yield item
 
-    def _from_held(self, i, with_rates, hold, Rbuf):
-        """(first step, Q, R) of the held chunk i, still held with ``hold`` (its second
-        difference now if it was not computed when held and is wanted now)."""
-        t_start, t_stop, _ = self._plan()[i]
-        Q, R = self._held[i] if hold else self._held.pop(i)
-        rows = t_stop - t_start + 1
-        if R is None and with_rates:
-            before = self._marks[i][3]
-            R = np.empty((rows, self.m)) if hold else Rbuf[:rows]
-            second_difference(Q, Q[0] if before is None else before, t_start, rows, self.n_t,
-                              self.ms.dt ** 2, R)
-            if hold:
-                self._held[i] = (Q, R)
-        return t_start, Q[:rows], R
-
     # ---------------------------------------------------------------- run
     def run(self) -> Recorded:
         rec, n_t = self.rec, self.n_t
@@ -254,8 +242,7 @@ class RecordedTransient:
         reads = [np.empty((r.weights.shape[2], n_t)) for r in rec.readouts]
         read_args = self._readout_args()
         plan = self._plan()
-        for t_start, Q, Qdd in self.chunks(rates=[self.rates is not None] * len(plan),
-                                           hold=True):
+        for t_start, Q, Qdd in self.chunks(rates=[self.rates is not None] * len(plan)):
             own = Q.shape[0] - (0 if t_start + Q.shape[0] >= n_t else 1)
             for out, args in zip(reads, read_args, strict=True):
                 readouts(Q[:own], t_start, self.phi_D, *args, out)
