@@ -138,3 +138,20 @@ def test_scenario_section_says_how_the_bridge_was_integrated_and_the_acceleratio
     assert "<dt>acceleration [m/s²]</dt><dd>-2.5 (braking from the deck entry)</dd>" in page
     page = render(ReportInputs(base.summary, base.provenance, base.scenario_toml, {}))
     assert "<dd>0 (constant speed)</dd>" in page
+
+
+def test_a_report_of_span_outputs_says_the_envelopes_and_reactions_were_not_recorded():
+    """With ``analysis.outputs = 'spans'`` the summary has no deck envelopes or supports: the
+    report says so under the envelopes' heading instead of leaving the section out; with
+    them recorded it shows the tables, without that note."""
+    from bridgedyn.results.report import _optional_sections
+
+    def summary(outputs, supports):
+        return {"runs": [{"speed_kmh": 60.0, "spans": [{"span": 1}], "supports": supports,
+                          "iterations": [{"outputs": "none"}, {"outputs": outputs}]}]}
+
+    html = "".join(_optional_sections(summary("spans", [])))
+    assert 'id="envelopes"' in html and "Not recorded at 60 km/h" in html
+    assert "analysis.outputs = 'spans'" in html
+    full = "".join(_optional_sections(summary("all", [{"name": "E1", "max_vertical_kN": 1.0}])))
+    assert "Not recorded" not in full and 'id="reactions"' in full

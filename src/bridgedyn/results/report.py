@@ -354,6 +354,14 @@ def _optional_sections(summary: dict[str, Any]) -> list[str]:
     if sup:
         out.append(_section("reactions", "Support reactions",
                             dict_table("Reactions per support [kN]", sup).to_html()))
+    spans_only = [r["speed_kmh"] for r in summary["runs"]
+                  if (r.get("iterations") or [{}])[-1].get("outputs") == "spans"]
+    if spans_only and not (env or sup):
+        out.append(_section("envelopes", "Envelopes along the deck and support reactions", (
+            "<p>Not recorded at " + ", ".join(f"{v:g}" for v in spans_only) + " km/h: "
+            "<code>analysis.outputs = 'spans'</code> keeps the span maxima and the station "
+            "histories only (set <code>'all'</code> for the envelopes of every deck node, the "
+            "accelerations, the support, bearing and pier forces).</p>")))
     comfort = []
     for r in summary["runs"]:
         aw = (r.get("vehicle") or {}).get("weighted_rms_acceleration_m_s2")
