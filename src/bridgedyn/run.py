@@ -244,7 +244,7 @@ def prepare_bridge(scenario: Scenario) -> ScenarioBridge:
     checked = check_scenario(scenario, mechanisms=False)
     n_table = max(6, min(scenario.analysis.n_modes, 12))
     if isinstance(scenario.bridge, ImportedBridgeInput):   # issue 15: modes or matrices
-        prepared = _imported(scenario)
+        prepared = _imported(scenario, checked)
         return ScenarioBridge(bridge_key(scenario), None, prepared.modes(n_table), prepared)
     bridge = checked
     prepared = PreparedBridge(bridge)        # operators, modes, K factor, crawls: once
@@ -329,18 +329,14 @@ def run_scenario(scenario: Scenario, *, speeds_kmh: list[float] | None = None,
                      bridge=bridge.model, profile=profile)
 
 
-def _imported(scenario: Scenario):
-    """The prepared bridge of an imported ``[bridge]`` (modes file, matrices, OpenSeesPy)."""
-    from bridgedyn.coupling.prepared_modal import (
-        check_coupled_damping,
-        prepare_imported,
-        read_imported,
-    )
+def _imported(scenario: Scenario, prepared):
+    """The prepared imported ``[bridge]`` (modes file, matrices, OpenSeesPy) that
+    :func:`~bridgedyn.sizing.check_scenario` read and checked, refused for the coupled method
+    without Rayleigh damping."""
+    from bridgedyn.coupling.prepared_modal import check_coupled_damping
 
-    b, a = scenario.bridge, scenario.analysis
-    prepared = prepare_imported(read_imported(b, n_modes=a.n_modes), b, n_modes=a.n_modes)
-    if a.method == "coupled":
-        check_coupled_damping(prepared, b)
+    if scenario.analysis.method == "coupled":
+        check_coupled_damping(prepared, scenario.bridge)
     return prepared
 
 
