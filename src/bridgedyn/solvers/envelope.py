@@ -10,7 +10,8 @@ companion's value there are found by branch and bound on blocks of steps:
   ``y_r(t) ≤ max(y_r(a), y_r(b)) + |c_r| · ρ`` there (``y_r`` along the chord is linear);
 * the block end points are evaluated for every output (one dense product), which gives a
   lower bound of each maximum; only the blocks whose bound reaches it are refined, each
-  into sub-blocks with their own residuals (:data:`LEVELS`), depth first, the most
+  into sub-blocks with their own residuals (block lengths per level, each dividing the one before:
+  :data:`bridgedyn.solvers.modal_transient.OUTPUT_LEVELS`, ``RATE_LEVELS``), depth first, the most
   promising first, down to the single steps.
 
 A block is discarded only if its bound is strictly below a value that is attained, so
@@ -26,16 +27,16 @@ import numpy as np
 
 from bridgedyn.solvers.modal_kernels import FAST
 
-#: Block lengths [steps]: the first level's blocks, then each sub-level's; the last are
-#: searched step by step. Each divides the one before.
-LEVELS = (256, 64, 16, 4)
+#: Most sub-blocks of one block (the size of :func:`refine_block`'s child buffers): each
+#: level's block length over the next one's.
+MAX_CHILDREN = 64
 
 #: Relative widening of every bound (of the output's scale |c_r| · max|x|): covers the
 #: round-off of dot products of up to ~10⁴ terms.
 TOLERANCE = 1e-11
 
 
-def block_ends(n_t: int, length: int = LEVELS[0]) -> np.ndarray:
+def block_ends(n_t: int, length: int) -> np.ndarray:
     """First steps of the blocks of ``length`` steps and the last step (n_b + 1 values)."""
     ends = np.arange(0, max(n_t - 1, 1), length)
     return np.append(ends, max(n_t - 1, 0)).astype(np.int64)
@@ -207,14 +208,14 @@ def refine_block(X, t0, owned, levels, pairs, A, B, live, tail, y0, y1, bound, t
     cc = np.empty(nc)
     yv = np.empty(n + 1)
     seen = np.zeros(n + 1, dtype=np.int64)
-    cap = 8 * n_lev * 64
+    cap = 8 * n_lev * MAX_CHILDREN
     st_lev = np.empty(cap, dtype=np.int64)
     st_a = np.empty(cap, dtype=np.int64)
     st_b = np.empty(cap, dtype=np.int64)
     st_ub = np.empty(cap)
-    kid_a = np.empty(64, dtype=np.int64)
-    kid_b = np.empty(64, dtype=np.int64)
-    kid_ub = np.empty(64)
+    kid_a = np.empty(MAX_CHILDREN, dtype=np.int64)
+    kid_b = np.empty(MAX_CHILDREN, dtype=np.int64)
+    kid_ub = np.empty(MAX_CHILDREN)
     gen = 0
     r_prev = -1
     for p in range(pairs.shape[0]):

@@ -351,7 +351,8 @@ class ModalSuperposition:
         key = ("output maps", id(recorder.fixed), D.tobytes(), S.tobytes(), correct,
                self.omega.tobytes())
         entry = self._cache.get(key)
-        if entry is None or entry[0] is not recorder.fixed or not self._same_modes(entry[1]):
+        # The entry keeps recorder.fixed alive: its id in the key cannot name another operator.
+        if entry is None or not self._same_modes(entry[1]):
             fixed_D = recorder.fixed_D
             A = np.asarray(fixed_D @ self.phi[D]) if fixed_D.shape[0] \
                 else np.zeros((0, self.omega.size))

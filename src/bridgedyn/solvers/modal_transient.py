@@ -44,7 +44,8 @@ CHUNK_BYTES = 8 * 2 ** 20
 CHUNK_ALIGN = 256
 
 #: Block lengths of the envelope search [steps] for the fixed outputs and for the
-#: accelerations (rougher in time: shorter blocks), see :data:`envelope.LEVELS`. A cost
+#: accelerations (rougher in time: shorter blocks), each dividing the one before, at most
+#: :data:`envelope.MAX_CHILDREN` times; the last level is searched step by step. A cost
 #: choice measured on the paper case at 80 km/h (15 Dec 2026, one BLAS thread, the machine
 #: shared): short first-level blocks prune more in the dense products of the first pass
 #: (every mode, search of the fixed outputs: blocks 256, 64, 16, 4: 1.13 s; 64, 16, 4:
@@ -111,7 +112,8 @@ class RecordedTransient:
     # ---------------------------------------------------------------- the lag
     def _lag(self) -> None:
         n_b = self.n_b
-        if not self.correct:
+        # Only the envelope searches read the lag: a run of read-outs alone needs none.
+        if not self.correct or self.rec.fixed_D.shape[0] == 0:
             self.tail = None
             return
         self.live_ptr, self.live = live_sets(self.indptr, self.spos, self.ends, self.S.size)
@@ -302,6 +304,11 @@ class _Search:
         self.run, self.maps = run, maps
         self.lag = lag and run.correct
         self.levels = np.asarray(levels, dtype=np.int64)
+        ratios = self.levels[:-1] // self.levels[1:]
+        if (self.levels[:-1] % self.levels[1:]).any() or (ratios > env.MAX_CHILDREN).any():
+            msg = (f"envelope block lengths {tuple(levels)}: each must divide the one before, "
+                   f"at most {env.MAX_CHILDREN} times")
+            raise ValueError(msg)
         self.ends = run.ends if self.lag else env.block_ends(run.n_t, int(levels[0]))
         self.n_b = self.ends.size - 1
         n_out = maps.A.shape[0]
