@@ -4,8 +4,9 @@
 of every iteration of every speed (the SpeedRun records, the modes) to
 ``$TMPDIR/paper_case_<integrator>.npz``; ``... cmp modal`` runs the case again and reports
 every array whose largest difference exceeds 1e-9 of the array's largest value (arrays of
-pure round-off, below 1e-9 in their units, compare absolutely). ARPACK's random start
-vector is fixed (a vector of ones) so that a run is repeatable to the last bit.
+pure round-off, below 1e-9 in their units, compare absolutely).
+A run repeats to the last bit: ARPACK starts from the package's seeded vector
+(:func:`bridgedyn.solvers.modal.arpack_start`).
 """
 import dataclasses
 import os
@@ -14,22 +15,9 @@ import tempfile
 import time
 
 import numpy as np
-import scipy.sparse.linalg as spla
 
 from bridgedyn.inputs.scenario import load_scenario
 from bridgedyn.run import run_scenario
-
-_eigsh = spla.eigsh
-
-
-def _eigsh_fixed(A, *args, **kw):
-    # ARPACK starts from a random vector: fix it so that the run is repeatable to round-off.
-    kw.setdefault("v0", np.ones(A.shape[0]))
-    return _eigsh(A, *args, **kw)
-
-
-spla.eigsh = _eigsh_fixed
-
 
 
 def walk(obj, prefix, out, seen):

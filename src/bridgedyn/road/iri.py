@@ -224,7 +224,9 @@ def calibrated_profile(psd: RoadPSD, target_iri: float, *, length: float,
     # synthesize's source starts with the PSD's description: name the scaled one.
     profile = RoadProfile(drawn.x, np.sqrt(factor) * drawn.elevation,
                           scaled.describe() + drawn.source.removeprefix(psd.describe()))
-    return scaled, profile, iri_of_profile(profile, track)
+    # The IRI is linear in the profile (a linear filter's mean absolute slope): the scaled
+    # road's is the first draw's scaled, without a second pass of the Golden Car.
+    return scaled, profile, float(np.sqrt(factor) * first)
 
 
 def calibrate_to_iri(psd: RoadPSD, target_iri: float, *, length: float,
