@@ -187,8 +187,9 @@ def test_complete_modal_newmark_equals_banded_newmark_on_the_paper_bridge(paper_
     <= 1.2e-9, support reactions <= 3.9e-9), 3e-8 on the pier tops and bases (<= 6.7e-9),
     where two direct factorisations of the same Newmark step (banded Cholesky against the
     generic sparse LU, solvers.newmark.Newmark) differ by up to 1.9e-9 and 1.4e-8
-    themselves (the ARPACK start vector moves the Rayleigh pair at 1e-12 from run to run,
-    hence the spread). The steps of the extremes are the same but for near-ties, which
+    themselves (the six runs predate the seeded ARPACK start vector, which moved the
+    Rayleigh pair at 1e-12 between them; runs now repeat bit for bit, and the margin over
+    the measured worst is 2.5x). The steps of the extremes are the same but for near-ties, which
     round-off may resolve either way (at most 1 % of the rows)."""
     banded, exact = paper_80
     assert isinstance(banded.integrator, BandedNewmark)
