@@ -181,3 +181,18 @@ def test_braking_3c_curved_girder_reactions_balance_m_a(anhanguera):
     names = [s.name for s in bridge.supports]
     fixed = sum(Rg[names.index(s)] for s in ("P1", "P2", "P3"))
     assert tangent @ fixed == pytest.approx(m_a, rel=1e-2)
+
+
+@pytest.mark.parametrize("t_end", [None, 3.0])
+def test_modal_reference_refuses_a_vehicle_that_stops_before_the_end(t_end):
+    """The modal reference integrates a moving vehicle only: braking at -10 m/s² from
+    25 m/s stops after 31.25 m (v²/2|a|) and at t = 2.5 s, before a 25 m beam is crossed
+    (the wheel starts 10 m before it) or before t_end = 3 s; either is refused, not run
+    with a vehicle that reverses."""
+    p = VBI2D
+    veh = SprungMass(mass=p["mass"], stiffness=p["stiffness"], damping=p["damping"])
+    with pytest.raises(ValueError, match="stops"):
+        sprung_vehicle_on_beam(
+            ModalBeam(p["span"], p["E"] * p["I"], p["mass_per_length"]), *veh.matrices(),
+            veh.wheel_dof, veh.wheel_x, veh.tyre_stiffness, veh.tyre_damping, p["speed"],
+            x_start=-10.0, n_modes=2, n_out=11, acceleration=-10.0, t_end=t_end)
