@@ -51,6 +51,16 @@ def test_summary_has_every_contract_key(result):
     assert r0["spans"][0]["daf_displacement"] == pytest.approx(1.1, rel=1e-12)
     assert r0["spans"][0]["daf_moment"] is None  # NaN is written as null
     assert s["scenario"]["seed"] == 7
+    assert r0["acceleration_m_s2"] == 0.0       # constant speed: the scenario's default
+
+
+def test_summary_gives_each_run_the_vehicles_acceleration(result):
+    """A braking scenario (analysis.acceleration_m_s2 = -2.5) says so in every run of
+    summary.json, as the report's scenario section does."""
+    braking = result.scenario.with_analysis(acceleration_m_s2=-2.5)
+    s = summary(RunResult(scenario=braking, runs=result.runs, bridge_modes=None,
+                          vehicle_modes=None, version=__version__, seed=braking.seed))
+    assert [r["acceleration_m_s2"] for r in s["runs"]] == [-2.5, -2.5]
 
 
 def test_first_to_last_deviation_from_the_spectra(result):

@@ -14,7 +14,9 @@ Schema (every key always present; NaN and missing values are ``null``)::
                         "aashto_1_plus_im", "en1991_2", "clauses"}],
       "road": {"iri_m_per_km", "iso8608_class", "gd_n0_m3", "description", "label"},
       "runs": [{
-        "speed_kmh", "speed_m_per_s", "dt_s", "dt_note", "method", "converged",
+        "speed_kmh", "speed_m_per_s",
+        "acceleration_m_s2",                     # the vehicle's (0: constant speed; < 0: braking)
+        "dt_s", "dt_note", "method", "converged",
         "bridge_integration",                    # which bridge solver ran, and why
         "n_iterations", "warnings": [str],
         "deviation_first_to_last_percent",
@@ -128,7 +130,7 @@ def _daf_notes(run, k: int, code_row) -> dict[str, Any]:
     return {"daf_null_reasons": null, "daf_above_code": above}
 
 
-def _run(run, code_rows=(), joints=()) -> dict[str, Any]:
+def _run(run, code_rows=(), joints=(), acceleration: float = 0.0) -> dict[str, Any]:
     n_it = len(run.iterations)
     codes = {c["span"]: c for c in code_rows}
     spans = [
@@ -145,6 +147,7 @@ def _run(run, code_rows=(), joints=()) -> dict[str, Any]:
     return {
         "speed_kmh": float(run.speed_kmh),
         "speed_m_per_s": float(run.speed),
+        "acceleration_m_s2": float(acceleration),
         "dt_s": float(run.dt),
         "dt_note": str(getattr(run, "dt_note", "")),
         "method": str(run.method),
@@ -274,7 +277,8 @@ def summary(result, roughness=None) -> dict[str, Any]:
         "road": {"iri_m_per_km": _num(rough.iri_m_per_km), "iso8608_class": rough.iso8608_class,
                  "gd_n0_m3": _num(rough.gd_n0_m3), "description": rough.description,
                  "label": rough.label()},
-        "runs": [_run(r, rows, joints := _joints(result.bridge)) for r in result.runs],
+        "runs": [_run(r, rows, joints := _joints(result.bridge),
+                      result.scenario.analysis.acceleration_m_s2) for r in result.runs],
         "accurate_scheme": _accurate(getattr(result, "accurate_scheme", None), rows, joints),
         "damping": damping(result),
     }
@@ -296,7 +300,7 @@ def _accurate(result, code_rows=(), joints=()) -> dict[str, Any] | None:
         return None
     a = result.scenario.analysis
     return {"load_mode": a.load_mode, "irregularity_from": a.irregularity_from,
-            "runs": [_run(r, code_rows, joints) for r in result.runs]}
+            "runs": [_run(r, code_rows, joints, a.acceleration_m_s2) for r in result.runs]}
 
 
 def code_factors(bridge) -> list[dict[str, Any]]:
