@@ -42,30 +42,49 @@ def block_ends(n_t: int, length: int) -> np.ndarray:
     return np.append(ends, max(n_t - 1, 0)).astype(np.int64)
 
 
-@nb.njit(cache=True, fastmath=FAST)
 def chord_residuals(X, bounds, out, xmax):
     """``out[k, j] = max_t |X[t, j] − chord_j(t)|`` over ``bounds[k] ≤ t ≤ bounds[k+1]``,
     and ``xmax[j] = max(xmax[j], max_t |X[t, j]|)`` over every row of X, in one sweep of X
-    (the rows outside the blocks, none when the chunks are aligned, apart)."""
+    (the rows outside the blocks, none when the chunks are aligned, apart).
+
+    X (rows, nc) is a chunk of states, bounds (n_b + 1,) the blocks' first steps and the
+    last one (rows of X), out (n_b, nc) and xmax (nc,) in X's units. Runs on the threads
+    numba may use (``numba.get_num_threads()``): with more than one, the blocks are shared
+    out and each thread's largest values merged after (a maximum is exact: the same bits
+    as one thread)."""
+    threads = nb.get_num_threads()
+    if threads > 1 and bounds.size > 2:
+        _chord_residuals_parallel(X, bounds, out, xmax, threads)
+    else:
+        _chord_residuals_serial(X, bounds, out, xmax)
+
+
+@nb.njit(cache=True, fastmath=FAST)
+def _chord_block(X, a, b, first, o, xmax):
+    """One block of :func:`chord_residuals`: o (nc,) its residuals over the steps a .. b,
+    xmax updated with its rows (from a if ``first``, else from a + 1)."""
     nc = X.shape[1]
-    for k in range(bounds.size - 1):
-        a, b = bounds[k], bounds[k + 1]
-        o = out[k]
+    for j in range(nc):
+        o[j] = 0.0
+    inv = 1.0 / (b - a) if b > a else 0.0
+    for t in range(a if first else a + 1, b + 1):
+        w = (t - a) * inv
+        inner = a < t < b
         for j in range(nc):
-            o[j] = 0.0
-        inv = 1.0 / (b - a) if b > a else 0.0
-        for t in range(a if k == 0 else a + 1, b + 1):
-            w = (t - a) * inv
-            inner = a < t < b
-            for j in range(nc):
-                x = X[t, j]
-                v = abs(x)
-                if v > xmax[j]:
-                    xmax[j] = v
-                if inner:
-                    d = abs(x - (X[a, j] + w * (X[b, j] - X[a, j])))
-                    if d > o[j]:
-                        o[j] = d
+            x = X[t, j]
+            v = abs(x)
+            if v > xmax[j]:
+                xmax[j] = v
+            if inner:
+                d = abs(x - (X[a, j] + w * (X[b, j] - X[a, j])))
+                if d > o[j]:
+                    o[j] = d
+
+
+@nb.njit(cache=True)
+def _chord_outside(X, bounds, xmax):
+    """xmax updated with the rows of X outside the blocks."""
+    nc = X.shape[1]
     lo, hi = (bounds[0], bounds[bounds.size - 1] + 1) if bounds.size > 1 else (0, 0)
     for t in range(X.shape[0]):
         if t < lo or t >= hi:
@@ -73,6 +92,34 @@ def chord_residuals(X, bounds, out, xmax):
                 v = abs(X[t, j])
                 if v > xmax[j]:
                     xmax[j] = v
+
+
+@nb.njit(cache=True)
+def _chord_residuals_serial(X, bounds, out, xmax):
+    """:func:`chord_residuals` on the calling thread."""
+    for k in range(bounds.size - 1):
+        _chord_block(X, bounds[k], bounds[k + 1], k == 0, out[k], xmax)
+    _chord_outside(X, bounds, xmax)
+
+
+@nb.njit(cache=True, parallel=True)
+def _chord_residuals_parallel(X, bounds, out, xmax, threads):
+    """:func:`chord_residuals` on numba's threads: contiguous runs of blocks, one per
+    thread (``threads``: numba's thread count, passed in: a compiled call of
+    ``get_num_threads`` would keep the function out of the cache), each with its own
+    largest values, merged after."""
+    n_b = bounds.size - 1
+    n_g = min(threads, n_b)
+    nc = X.shape[1]
+    xm = np.zeros((n_g, nc))
+    for g in nb.prange(n_g):
+        for k in range(g * n_b // n_g, (g + 1) * n_b // n_g):
+            _chord_block(X, bounds[k], bounds[k + 1], k == 0, out[k], xm[g])
+    for g in range(n_g):
+        for j in range(nc):
+            if xm[g, j] > xmax[j]:
+                xmax[j] = xm[g, j]
+    _chord_outside(X, bounds, xmax)
 
 
 @nb.njit(cache=True)
@@ -308,14 +355,48 @@ def refine_block(X, t0, owned, levels, pairs, A, B, live, tail, y0, y1, bound, t
                 comp_val[r, s] = _dot(cc, X, bb_t)
 
 
-@nb.njit(cache=True)
 def refine_chunk(X, t_start, ends, b_first, b_stop, pair_ptr, pairs, levels, A, B, lag,
                  live_ptr, live, z_ptr, Z, E, tail, E1, bound, tol, best, step, comp,
                  comp_val):
     """:func:`refine_block` on every block b_first .. b_stop − 1 of the chunk X (rows from
     step t_start) that has pairs. With ``lag``, a block's state is its rows of X, then its
     live loads' lag (Z from ``z_ptr[b]``, (n + 1, n_live)) and the decay E^τ of the others
-    (their output vector ``tail[b]``)."""
+    (their output vector ``tail[b]``).
+
+    Runs on the threads numba may use (``numba.get_num_threads()``). With more than one,
+    the rows are shared out (contiguous runs of rows of about equal pair counts), each
+    thread walking the blocks in time order for its rows only: each (row, sense) meets the
+    same blocks, thresholds and best values as on one thread, so the result is the same to
+    the last bit."""
+    threads = nb.get_num_threads()
+    if threads > 1 and pair_ptr[b_stop] - pair_ptr[b_first] > 1:
+        _refine_chunk_parallel(X, t_start, ends, b_first, b_stop, pair_ptr, pairs, levels, A,
+                               B, lag, live_ptr, live, z_ptr, Z, E, tail, E1, bound, tol, best,
+                               step, comp, comp_val, threads)
+    else:
+        _refine_chunk_serial(X, t_start, ends, b_first, b_stop, pair_ptr, pairs, levels, A, B,
+                             lag, live_ptr, live, z_ptr, Z, E, tail, E1, bound, tol, best,
+                             step, comp, comp_val)
+
+
+@nb.njit(cache=True)
+def _lag_state(X, a, n, Z, base, nl, E, Xb):
+    """Xb (n + 1, m + nl + 1): the block's rows a .. a + n of X, its live loads' lag (Z
+    from ``base``) and the decay E^τ (module notes)."""
+    m = X.shape[1]
+    for t in range(n + 1):
+        for j in range(m):
+            Xb[t, j] = X[a + t, j]
+        for i in range(nl):
+            Xb[t, m + i] = Z[base + t * nl + i]
+        Xb[t, m + nl] = E ** t
+
+
+@nb.njit(cache=True)
+def _refine_chunk_serial(X, t_start, ends, b_first, b_stop, pair_ptr, pairs, levels, A, B, lag,
+                         live_ptr, live, z_ptr, Z, E, tail, E1, bound, tol, best, step, comp,
+                         comp_val):
+    """:func:`refine_chunk` on the calling thread."""
     m = X.shape[1]
     n_b = ends.size - 1
     no_live = np.zeros(0, dtype=np.int64)
@@ -330,15 +411,90 @@ def refine_chunk(X, t_start, ends, b_first, b_stop, pair_ptr, pairs, levels, A, 
             lo, hi = live_ptr[b], live_ptr[b + 1]
             nl = hi - lo
             Xb = np.empty((n + 1, m + nl + 1))
-            base = z_ptr[b]
-            for t in range(n + 1):
-                for j in range(m):
-                    Xb[t, j] = X[a + t, j]
-                for i in range(nl):
-                    Xb[t, m + i] = Z[base + t * nl + i]
-                Xb[t, m + nl] = E ** t
+            _lag_state(X, a, n, Z, z_ptr[b], nl, E, Xb)
             refine_block(Xb, ends[b], owned, levels, pairs[p0:p1], A, B, live[lo:hi], tail[b],
                          E1[b], E1[b + 1], bound, tol, best, step, comp, comp_val)
         else:
             refine_block(X[a:a + n + 1], ends[b], owned, levels, pairs[p0:p1], A, B, no_live,
                          no_tail, E1[b], E1[b + 1], bound, tol, best, step, comp, comp_val)
+
+
+@nb.njit(cache=True)
+def row_split(pairs, p0, p1, n_rows, n_parts):
+    """Boundaries (n_parts + 1,) of contiguous runs of rows with about equal numbers of the
+    pairs p0 .. p1 − 1: part k takes the rows split[k] ≤ r < split[k + 1]."""
+    cum = np.zeros(n_rows + 1, dtype=np.int64)
+    for p in range(p0, p1):
+        cum[pairs[p, 0] + 1] += 1
+    for r in range(n_rows):
+        cum[r + 1] += cum[r]
+    split = np.empty(n_parts + 1, dtype=np.int64)
+    split[0], split[n_parts] = 0, n_rows
+    r = 0
+    for k in range(1, n_parts):
+        goal = (cum[n_rows] * k + n_parts - 1) // n_parts     # pairs before part k
+        while r < n_rows and cum[r] < goal:
+            r += 1
+        split[k] = r
+    return split
+
+
+@nb.njit(cache=True)
+def _first_row_at(pairs, p0, p1, row):
+    """The first of the pairs p0 .. p1 − 1 (sorted by row) whose row is ≥ ``row``."""
+    while p0 < p1:
+        mid = (p0 + p1) // 2
+        if pairs[mid, 0] < row:
+            p0 = mid + 1
+        else:
+            p1 = mid
+    return p0
+
+
+@nb.njit(cache=True, parallel=True)
+def _refine_chunk_parallel(X, t_start, ends, b_first, b_stop, pair_ptr, pairs, levels, A, B,
+                           lag, live_ptr, live, z_ptr, Z, E, tail, E1, bound, tol, best, step,
+                           comp, comp_val, threads):
+    """:func:`refine_chunk` on ``threads`` threads (numba's count, passed in as in
+    :func:`_chord_residuals_parallel`), the rows shared out (:func:`row_split`); the
+    blocks' lag states built once, before."""
+    m = X.shape[1]
+    n_b = ends.size - 1
+    n_parts = threads
+    split = row_split(pairs, pair_ptr[b_first], pair_ptr[b_stop], best.shape[0], n_parts)
+    # The lag states of the blocks with pairs, one flat buffer (offsets per block).
+    off = np.zeros(b_stop - b_first + 1, dtype=np.int64)
+    if lag:
+        for b in range(b_first, b_stop):
+            size = 0
+            if pair_ptr[b + 1] > pair_ptr[b]:
+                size = (ends[b + 1] - ends[b] + 1) * (m + live_ptr[b + 1] - live_ptr[b] + 1)
+            off[b - b_first + 1] = off[b - b_first] + size
+    buf = np.empty(off[b_stop - b_first])
+    if lag:
+        for b in nb.prange(b_first, b_stop):
+            i = b - b_first
+            if off[i + 1] > off[i]:
+                n, nl = ends[b + 1] - ends[b], live_ptr[b + 1] - live_ptr[b]
+                _lag_state(X, ends[b] - t_start, n, Z, z_ptr[b], nl, E,
+                           buf[off[i]:off[i + 1]].reshape((n + 1, m + nl + 1)))
+    no_live = np.zeros(0, dtype=np.int64)
+    no_tail = np.zeros(0)
+    for k in nb.prange(n_parts):
+        for b in range(b_first, b_stop):
+            q0 = _first_row_at(pairs, pair_ptr[b], pair_ptr[b + 1], split[k])
+            q1 = _first_row_at(pairs, q0, pair_ptr[b + 1], split[k + 1])
+            if q1 == q0:
+                continue
+            a, n = ends[b] - t_start, ends[b + 1] - ends[b]
+            owned = n + 1 if b == n_b - 1 else n
+            if lag:
+                lo, hi = live_ptr[b], live_ptr[b + 1]
+                i = b - b_first
+                Xb = buf[off[i]:off[i + 1]].reshape((n + 1, m + hi - lo + 1))
+                refine_block(Xb, ends[b], owned, levels, pairs[q0:q1], A, B, live[lo:hi],
+                             tail[b], E1[b], E1[b + 1], bound, tol, best, step, comp, comp_val)
+            else:
+                refine_block(X[a:a + n + 1], ends[b], owned, levels, pairs[q0:q1], A, B,
+                             no_live, no_tail, E1[b], E1[b + 1], bound, tol, best, step, comp,
+                             comp_val)
