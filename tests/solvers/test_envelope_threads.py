@@ -40,7 +40,10 @@ class _Threads:
 
 @pytest.fixture
 def counted(monkeypatch):
-    """The calls of the parallel kernels (to show which path ran)."""
+    """The calls of the parallel kernels (to show which path ran), with no least work: every
+    chunk with work to share goes to the threads."""
+    monkeypatch.setattr(env, "PARALLEL_MIN_PAIR_COLUMNS", 0)
+    monkeypatch.setattr(env, "PARALLEL_MIN_ELEMENTS", 0)
     calls = {"refine": 0, "chord": 0}
 
     def wrap(name, key):
@@ -107,7 +110,7 @@ def test_two_threads_give_the_one_thread_record_bit_for_bit(paper_80, counted, p
     at 80 km/h, 6000 steps from the deck entry (12 time chunks of the direct path, 188
     first-level blocks), recorded on 1 and on 2 threads: every envelope, step of an
     extreme, companion value, rate, history and read-out equal (tolerance 0); the parallel
-    kernels ran on 2 threads only."""
+    kernels ran on 2 threads only (every chunk with two pairs or more: no least work)."""
     run = _record(paper_80[path], 6000)
     with _Threads(1):
         one = _arrays(run())
@@ -140,6 +143,19 @@ def test_chord_residuals_on_two_threads_equal_one_thread(counted):
     for a, b in zip(res[1], res[2], strict=True):
         assert np.array_equal(a, b, equal_nan=True)
     assert (res[1][1] > xmax0).any() and (res[1][0] > 0).any()
+
+
+def test_small_chunks_stay_on_the_calling_thread(monkeypatch):
+    """Below the least work (PARALLEL_MIN_ELEMENTS, PARALLEL_MIN_PAIR_COLUMNS) the serial
+    kernel runs on 2 threads too; at it, the parallel one."""
+    ran = []
+    monkeypatch.setattr(env, "_chord_residuals_parallel", lambda *a: ran.append(a[0].size))
+    bounds = np.array([0, 32, 64], dtype=np.int64)
+    for rows in (65, env.PARALLEL_MIN_ELEMENTS // 8 + 1):
+        X = np.ones((rows, 8))
+        with _Threads(2):
+            env.chord_residuals(X, bounds, np.empty((2, 8)), np.zeros(8))
+    assert ran == [8 * (env.PARALLEL_MIN_ELEMENTS // 8 + 1)]
 
 
 def test_row_split_balances_the_pairs():

@@ -31,6 +31,13 @@ from bridgedyn.solvers.modal_kernels import FAST
 #: level's block length over the next one's.
 MAX_CHILDREN = 64
 
+#: Least work for the threads (below it a chunk stays on the calling thread: a parallel
+#: region costs ~2-5 µs idle, a scheduler's time slice when the cores are busy): pairs ×
+#: state columns for :func:`refine_chunk` (~1.6 ns each on one thread, the paper's bridge,
+#: every mode: 2¹⁶ is ~0.1 ms), rows × columns for :func:`chord_residuals` (~0.7 ns each).
+PARALLEL_MIN_PAIR_COLUMNS = 2 ** 16
+PARALLEL_MIN_ELEMENTS = 2 ** 17
+
 #: Relative widening of every bound (of the output's scale |c_r| · max|x|): covers the
 #: round-off of dot products of up to ~10⁴ terms.
 TOLERANCE = 1e-11
@@ -53,7 +60,7 @@ def chord_residuals(X, bounds, out, xmax):
     out and each thread's largest values merged after (a maximum is exact: the same bits
     as one thread)."""
     threads = nb.get_num_threads()
-    if threads > 1 and bounds.size > 2:
+    if threads > 1 and bounds.size > 2 and X.size >= PARALLEL_MIN_ELEMENTS:
         _chord_residuals_parallel(X, bounds, out, xmax, threads)
     else:
         _chord_residuals_serial(X, bounds, out, xmax)
@@ -369,7 +376,8 @@ def refine_chunk(X, t_start, ends, b_first, b_stop, pair_ptr, pairs, levels, A, 
     same blocks, thresholds and best values as on one thread, so the result is the same to
     the last bit."""
     threads = nb.get_num_threads()
-    if threads > 1 and pair_ptr[b_stop] - pair_ptr[b_first] > 1:
+    n_pairs = pair_ptr[b_stop] - pair_ptr[b_first]
+    if threads > 1 and n_pairs > 1 and n_pairs * X.shape[1] >= PARALLEL_MIN_PAIR_COLUMNS:
         _refine_chunk_parallel(X, t_start, ends, b_first, b_stop, pair_ptr, pairs, levels, A,
                                B, lag, live_ptr, live, z_ptr, Z, E, tail, E1, bound, tol, best,
                                step, comp, comp_val, threads)
@@ -393,30 +401,35 @@ def _lag_state(X, a, n, Z, base, nl, E, Xb):
 
 
 @nb.njit(cache=True)
+def _refine_one(X, t_start, ends, b, q0, q1, pairs, levels, A, B, lag, live_ptr, live, z_ptr, Z,
+                E, tail, E1, bound, tol, best, step, comp, comp_val):
+    """:func:`refine_block` on block b of the chunk for the pairs q0 .. q1 − 1 (its state
+    built here: the chunk's rows, with the lag columns if ``lag``)."""
+    m = X.shape[1]
+    a, n = ends[b] - t_start, ends[b + 1] - ends[b]
+    owned = n + 1 if b == ends.size - 2 else n
+    if lag:
+        lo, hi = live_ptr[b], live_ptr[b + 1]
+        Xb = np.empty((n + 1, m + hi - lo + 1))
+        _lag_state(X, a, n, Z, z_ptr[b], hi - lo, E, Xb)
+        refine_block(Xb, ends[b], owned, levels, pairs[q0:q1], A, B, live[lo:hi], tail[b],
+                     E1[b], E1[b + 1], bound, tol, best, step, comp, comp_val)
+    else:
+        refine_block(X[a:a + n + 1], ends[b], owned, levels, pairs[q0:q1], A, B,
+                     np.zeros(0, dtype=np.int64), np.zeros(0), E1[b], E1[b + 1], bound, tol,
+                     best, step, comp, comp_val)
+
+
+@nb.njit(cache=True)
 def _refine_chunk_serial(X, t_start, ends, b_first, b_stop, pair_ptr, pairs, levels, A, B, lag,
                          live_ptr, live, z_ptr, Z, E, tail, E1, bound, tol, best, step, comp,
                          comp_val):
     """:func:`refine_chunk` on the calling thread."""
-    m = X.shape[1]
-    n_b = ends.size - 1
-    no_live = np.zeros(0, dtype=np.int64)
-    no_tail = np.zeros(0)
     for b in range(b_first, b_stop):
-        p0, p1 = pair_ptr[b], pair_ptr[b + 1]
-        if p1 == p0:
-            continue
-        a, n = ends[b] - t_start, ends[b + 1] - ends[b]
-        owned = n + 1 if b == n_b - 1 else n
-        if lag:
-            lo, hi = live_ptr[b], live_ptr[b + 1]
-            nl = hi - lo
-            Xb = np.empty((n + 1, m + nl + 1))
-            _lag_state(X, a, n, Z, z_ptr[b], nl, E, Xb)
-            refine_block(Xb, ends[b], owned, levels, pairs[p0:p1], A, B, live[lo:hi], tail[b],
-                         E1[b], E1[b + 1], bound, tol, best, step, comp, comp_val)
-        else:
-            refine_block(X[a:a + n + 1], ends[b], owned, levels, pairs[p0:p1], A, B, no_live,
-                         no_tail, E1[b], E1[b + 1], bound, tol, best, step, comp, comp_val)
+        if pair_ptr[b + 1] > pair_ptr[b]:
+            _refine_one(X, t_start, ends, b, pair_ptr[b], pair_ptr[b + 1], pairs, levels, A, B,
+                        lag, live_ptr, live, z_ptr, Z, E, tail, E1, bound, tol, best, step,
+                        comp, comp_val)
 
 
 @nb.njit(cache=True)
@@ -456,45 +469,14 @@ def _refine_chunk_parallel(X, t_start, ends, b_first, b_stop, pair_ptr, pairs, l
                            lag, live_ptr, live, z_ptr, Z, E, tail, E1, bound, tol, best, step,
                            comp, comp_val, threads):
     """:func:`refine_chunk` on ``threads`` threads (numba's count, passed in as in
-    :func:`_chord_residuals_parallel`), the rows shared out (:func:`row_split`); the
-    blocks' lag states built once, before."""
-    m = X.shape[1]
-    n_b = ends.size - 1
-    n_parts = threads
-    split = row_split(pairs, pair_ptr[b_first], pair_ptr[b_stop], best.shape[0], n_parts)
-    # The lag states of the blocks with pairs, one flat buffer (offsets per block).
-    off = np.zeros(b_stop - b_first + 1, dtype=np.int64)
-    if lag:
-        for b in range(b_first, b_stop):
-            size = 0
-            if pair_ptr[b + 1] > pair_ptr[b]:
-                size = (ends[b + 1] - ends[b] + 1) * (m + live_ptr[b + 1] - live_ptr[b] + 1)
-            off[b - b_first + 1] = off[b - b_first] + size
-    buf = np.empty(off[b_stop - b_first])
-    if lag:
-        for b in nb.prange(b_first, b_stop):
-            i = b - b_first
-            if off[i + 1] > off[i]:
-                n, nl = ends[b + 1] - ends[b], live_ptr[b + 1] - live_ptr[b]
-                _lag_state(X, ends[b] - t_start, n, Z, z_ptr[b], nl, E,
-                           buf[off[i]:off[i + 1]].reshape((n + 1, m + nl + 1)))
-    no_live = np.zeros(0, dtype=np.int64)
-    no_tail = np.zeros(0)
-    for k in nb.prange(n_parts):
+    :func:`_chord_residuals_parallel`), the rows shared out (:func:`row_split`). Each
+    thread builds the lag states and sub-block residuals of its own blocks (one parallel
+    region a chunk; measured against building them once before it, module notes)."""
+    split = row_split(pairs, pair_ptr[b_first], pair_ptr[b_stop], best.shape[0], threads)
+    for k in nb.prange(threads):
         for b in range(b_first, b_stop):
             q0 = _first_row_at(pairs, pair_ptr[b], pair_ptr[b + 1], split[k])
             q1 = _first_row_at(pairs, q0, pair_ptr[b + 1], split[k + 1])
-            if q1 == q0:
-                continue
-            a, n = ends[b] - t_start, ends[b + 1] - ends[b]
-            owned = n + 1 if b == n_b - 1 else n
-            if lag:
-                lo, hi = live_ptr[b], live_ptr[b + 1]
-                i = b - b_first
-                Xb = buf[off[i]:off[i + 1]].reshape((n + 1, m + hi - lo + 1))
-                refine_block(Xb, ends[b], owned, levels, pairs[q0:q1], A, B, live[lo:hi],
-                             tail[b], E1[b], E1[b + 1], bound, tol, best, step, comp, comp_val)
-            else:
-                refine_block(X[a:a + n + 1], ends[b], owned, levels, pairs[q0:q1], A, B,
-                             no_live, no_tail, E1[b], E1[b + 1], bound, tol, best, step, comp,
-                             comp_val)
+            if q1 > q0:
+                _refine_one(X, t_start, ends, b, q0, q1, pairs, levels, A, B, lag, live_ptr,
+                            live, z_ptr, Z, E, tail, E1, bound, tol, best, step, comp, comp_val)
