@@ -18,6 +18,21 @@ A block is discarded only if its bound is strictly below a value that is attaine
 the result is the discrete extreme itself (ties: the first step), as a full evaluation
 gives, to the round-off of the dot products (the bound is widened by
 :data:`TOLERANCE` times the output's scale to cover it).
+
+On several threads (``numba.get_num_threads()`` of the caller; one thread runs the serial
+kernels) :func:`refine_chunk` shares a chunk's (row, sense) pairs out by row, contiguous
+runs of rows of about equal pair counts (:func:`row_split`), and each thread walks the
+chunk's blocks in time order for its rows only: a pair meets the same blocks, thresholds
+and best values as on one thread, so every envelope, step and companion is the same to the
+last bit. What the pairs of a block share (its state with the lag columns, its sub-blocks'
+chord residuals) each thread builds for its own rows: built once per chunk before, in a
+parallel region of its own, it was 2-5 % faster on the paper's bridge with every mode (the
+residuals both threads need: 0.03-0.05 s CPU of a 0.46 s refinement) and 5 % slower with the
+modal path's 60 modes and lag columns (measured piece by piece on one thread, 15 Dec 2026,
+the machine shared), for a second wait on the other thread every chunk.
+:func:`chord_residuals` shares the blocks out, each thread with its own largest values,
+merged after (a maximum is exact). Chunks with less work than
+:data:`PARALLEL_MIN_PAIR_COLUMNS` / :data:`PARALLEL_MIN_ELEMENTS` stay on the caller.
 """
 
 from __future__ import annotations
@@ -232,34 +247,9 @@ def _residual(X, a, b, out):
                 out[j] = d
 
 
-@nb.njit(cache=True)
-def sub_block_offsets(n, levels):
-    """First row of each level's sub-blocks in a block of n steps (levels 1 ..; n_lev + 1
-    values): the layout of :func:`refine_pairs`' residuals."""
-    n_lev = levels.size
-    res_off = np.zeros(n_lev + 1, dtype=np.int64)
-    for lev in range(1, n_lev):
-        res_off[lev + 1] = res_off[lev] + (n + levels[lev] - 1) // levels[lev]
-    return res_off
-
-
-@nb.njit(cache=True, fastmath=FAST)
-def sub_block_residuals(X, levels, res_off, res):
-    """Every sub-block's chord residual of the block X (n + 1, nc) in the layout of
-    :func:`sub_block_offsets` (the rows of single steps untouched)."""
-    n = X.shape[0] - 1
-    for lev in range(1, levels.size):
-        size = levels[lev]
-        for k in range((n + size - 1) // size):
-            ka = k * size
-            kb = min(ka + size, n)
-            if kb - ka > 1:
-                _residual(X, ka, kb, res[res_off[lev] + k])
-
-
 @nb.njit(cache=True, fastmath=FAST)
 def refine_block(X, t0, owned, levels, pairs, A, B, live, tail, y0, y1, bound, tol, best,
-                 step, comp, comp_val, res_off, res, have):
+                 step, comp, comp_val):
     """Branch and bound over one block X (n + 1, nc) of steps ``t0 ..`` (module notes).
 
     pairs (p, 2): (row, sense 0 = max / 1 = min) to refine; y0, y1: every row's value at
@@ -267,14 +257,19 @@ def refine_block(X, t0, owned, levels, pairs, A, B, live, tail, y0, y1, bound, t
     (sense-signed, the minimum negated); best, step, comp_val (n_rows, 2): the extremes
     found so far (sense-signed), updated when this block beats them (ties: the earlier
     step); comp: the companion row of each row. ``owned``: the steps 0 .. owned − 1 of
-    the block are its own (its last step is the next block's first). res (rows, nc): the
-    sub-blocks' chord residuals (layout :func:`sub_block_offsets`), those not ``have``
-    computed when first needed, shared by every pair; a row's values and sub-block bounds
-    are shared by its two senses (consecutive pairs).
+    the block are its own (its last step is the next block's first). The sub-blocks'
+    chord residuals are computed when first needed and shared by every pair; a row's
+    values and sub-block bounds are shared by its two senses (consecutive pairs).
     """
     n = X.shape[0] - 1
     nc = X.shape[1]
     n_lev = levels.size
+    # Sub-block residuals of levels 1 .., computed on demand.
+    res_off = np.zeros(n_lev + 1, dtype=np.int64)
+    for lev in range(1, n_lev):
+        res_off[lev + 1] = res_off[lev] + (n + levels[lev] - 1) // levels[lev]
+    res = np.empty((max(res_off[n_lev], 1), nc))
+    have = np.zeros(max(res_off[n_lev], 1), dtype=np.bool_)
     rho_of = np.empty(max(res_off[n_lev], 1))            # |c| · residual, of the row
     rho_gen = np.zeros(max(res_off[n_lev], 1), dtype=np.int64)
     c = np.empty(nc)
@@ -420,59 +415,36 @@ def _lag_state(X, a, n, Z, base, nl, E, Xb):
         Xb[t, m + nl] = E ** t
 
 
-@nb.njit(cache=True)
-def _block_sizes(ends, b, m, lag, live_ptr, levels):
-    """Block b's steps n, its state's columns (m, and with ``lag`` its live loads' and the
-    decay) and its sub-blocks' residual rows."""
-    n = ends[b + 1] - ends[b]
-    width = m + live_ptr[b + 1] - live_ptr[b] + 1 if lag else m
-    return n, width, max(sub_block_offsets(n, levels)[levels.size], 1)
-
-
-@nb.njit(cache=True)
-def _block_state(X, t_start, ends, b, lag, live_ptr, z_ptr, Z, E, buf, built):
-    """The state of block b: its rows of X, or with ``lag`` (:func:`refine_chunk`) the lag
-    state in buf ((n + 1) × width values), built there unless ``built``."""
-    a, n = ends[b] - t_start, ends[b + 1] - ends[b]
-    if not lag:
-        return X[a:a + n + 1]
-    nl = live_ptr[b + 1] - live_ptr[b]
-    Xb = buf.reshape((n + 1, X.shape[1] + nl + 1))
-    if not built:
-        _lag_state(X, a, n, Z, z_ptr[b], nl, E, Xb)
-    return Xb
-
-
 @nb.njit(cache=True, inline="always")
 def _refine_one(X, t_start, ends, b, q0, q1, pairs, levels, A, B, lag, live_ptr, live, z_ptr, Z,
-                E, tail, E1, bound, tol, best, step, comp, comp_val, buf, built, res, have):
-    """:func:`refine_block` on block b of the chunk for the pairs q0 .. q1 − 1: its state in
-    buf (:func:`_block_state`), its sub-blocks' residuals res (those not ``have`` computed
-    when first needed)."""
-    Xb = _block_state(X, t_start, ends, b, lag, live_ptr, z_ptr, Z, E, buf, built)
-    n = Xb.shape[0] - 1
+                E, tail, E1, bound, tol, best, step, comp, comp_val):
+    """:func:`refine_block` on block b of the chunk for the pairs q0 .. q1 − 1 (its state
+    built here: the chunk's rows, with the lag columns if ``lag``)."""
+    m = X.shape[1]
+    a, n = ends[b] - t_start, ends[b + 1] - ends[b]
     owned = n + 1 if b == ends.size - 2 else n
     if lag:
-        live_b, tail_b = live[live_ptr[b]:live_ptr[b + 1]], tail[b]
+        lo, hi = live_ptr[b], live_ptr[b + 1]
+        Xb = np.empty((n + 1, m + hi - lo + 1))
+        _lag_state(X, a, n, Z, z_ptr[b], hi - lo, E, Xb)
+        refine_block(Xb, ends[b], owned, levels, pairs[q0:q1], A, B, live[lo:hi], tail[b],
+                     E1[b], E1[b + 1], bound, tol, best, step, comp, comp_val)
     else:
-        live_b, tail_b = np.zeros(0, dtype=np.int64), np.zeros(0)
-    refine_block(Xb, ends[b], owned, levels, pairs[q0:q1], A, B, live_b, tail_b, E1[b],
-                 E1[b + 1], bound, tol, best, step, comp, comp_val,
-                 sub_block_offsets(n, levels), res, have)
+        refine_block(X[a:a + n + 1], ends[b], owned, levels, pairs[q0:q1], A, B,
+                     np.zeros(0, dtype=np.int64), np.zeros(0), E1[b], E1[b + 1], bound, tol,
+                     best, step, comp, comp_val)
 
 
 @nb.njit(cache=True)
 def _refine_chunk_serial(X, t_start, ends, b_first, b_stop, pair_ptr, pairs, levels, A, B, lag,
                          live_ptr, live, z_ptr, Z, E, tail, E1, bound, tol, best, step, comp,
                          comp_val):
-    """:func:`refine_chunk` on the calling thread (each block's residuals on demand)."""
+    """:func:`refine_chunk` on the calling thread."""
     for b in range(b_first, b_stop):
         if pair_ptr[b + 1] > pair_ptr[b]:
-            n, width, rows = _block_sizes(ends, b, X.shape[1], lag, live_ptr, levels)
             _refine_one(X, t_start, ends, b, pair_ptr[b], pair_ptr[b + 1], pairs, levels, A, B,
                         lag, live_ptr, live, z_ptr, Z, E, tail, E1, bound, tol, best, step,
-                        comp, comp_val, np.empty((n + 1) * width if lag else 0), False,
-                        np.empty((rows, width)), np.zeros(rows, dtype=np.bool_))
+                        comp, comp_val)
 
 
 @nb.njit(cache=True)
@@ -512,41 +484,14 @@ def _refine_chunk_parallel(X, t_start, ends, b_first, b_stop, pair_ptr, pairs, l
                            lag, live_ptr, live, z_ptr, Z, E, tail, E1, bound, tol, best, step,
                            comp, comp_val, threads):
     """:func:`refine_chunk` on ``threads`` threads (numba's count, passed in as in
-    :func:`_chord_residuals_parallel`), the rows shared out (:func:`row_split`). The work a
-    block's pairs share, its state (with the lag columns) and its sub-blocks' residuals,
-    is done once before, the blocks shared out (module notes)."""
-    nbk = b_stop - b_first
-    x_off = np.zeros(nbk + 1, dtype=np.int64)     # each block's state and residuals (flat)
-    r_off = np.zeros(nbk + 1, dtype=np.int64)
-    most = 1
-    for i in range(nbk):
-        b = b_first + i
-        x_size = r_size = 0
-        if pair_ptr[b + 1] > pair_ptr[b]:
-            n, width, rows = _block_sizes(ends, b, X.shape[1], lag, live_ptr, levels)
-            most = max(most, rows)
-            x_size = (n + 1) * width if lag else 0
-            r_size = rows * width
-        x_off[i + 1] = x_off[i] + x_size
-        r_off[i + 1] = r_off[i] + r_size
-    xbuf = np.empty(x_off[nbk])
-    rbuf = np.empty(r_off[nbk])
-    for i in nb.prange(nbk):
-        if r_off[i + 1] > r_off[i]:
-            Xb = _block_state(X, t_start, ends, b_first + i, lag, live_ptr, z_ptr, Z, E,
-                              xbuf[x_off[i]:x_off[i + 1]], False)
-            sub_block_residuals(Xb, levels, sub_block_offsets(Xb.shape[0] - 1, levels),
-                                rbuf[r_off[i]:r_off[i + 1]].reshape((-1, Xb.shape[1])))
-    have = np.ones(most, dtype=np.bool_)
+    :func:`_chord_residuals_parallel`), the rows shared out (:func:`row_split`). Each
+    thread builds the lag states and sub-block residuals of its own blocks (one parallel
+    region a chunk: module notes)."""
     split = row_split(pairs, pair_ptr[b_first], pair_ptr[b_stop], best.shape[0], threads)
     for k in nb.prange(threads):
-        for i in range(nbk):
-            b = b_first + i
+        for b in range(b_first, b_stop):
             q0 = _first_row_at(pairs, pair_ptr[b], pair_ptr[b + 1], split[k])
             q1 = _first_row_at(pairs, q0, pair_ptr[b + 1], split[k + 1])
             if q1 > q0:
-                width = _block_sizes(ends, b, X.shape[1], lag, live_ptr, levels)[1]
                 _refine_one(X, t_start, ends, b, q0, q1, pairs, levels, A, B, lag, live_ptr,
-                            live, z_ptr, Z, E, tail, E1, bound, tol, best, step, comp, comp_val,
-                            xbuf[x_off[i]:x_off[i + 1]], True,
-                            rbuf[r_off[i]:r_off[i + 1]].reshape((-1, width)), have)
+                            live, z_ptr, Z, E, tail, E1, bound, tol, best, step, comp, comp_val)
