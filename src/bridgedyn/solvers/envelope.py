@@ -18,6 +18,21 @@ A block is discarded only if its bound is strictly below a value that is attaine
 the result is the discrete extreme itself (ties: the first step), as a full evaluation
 gives, to the round-off of the dot products (the bound is widened by
 :data:`TOLERANCE` times the output's scale to cover it).
+
+On several threads (``numba.get_num_threads()`` of the caller; one thread runs the serial
+kernels) :func:`refine_chunk` shares a chunk's (row, sense) pairs out by row, contiguous
+runs of rows of about equal pair counts (:func:`row_split`), and each thread walks the
+chunk's blocks in time order for its rows only: a pair meets the same blocks, thresholds
+and best values as on one thread, so every envelope, step and companion is the same to the
+last bit. What the pairs of a block share (its state with the lag columns, its sub-blocks'
+chord residuals) each thread builds for its own rows: built once per chunk before, in a
+parallel region of its own, it was 2-5 % faster on the paper's bridge with every mode (the
+residuals both threads need: 0.03-0.05 s CPU of a 0.46 s refinement) and 5 % slower with the
+modal path's 60 modes and lag columns (measured piece by piece on one thread, 15 Dec 2026,
+the machine shared), for a second wait on the other thread every chunk.
+:func:`chord_residuals` shares the blocks out, each thread with its own largest values,
+merged after (a maximum is exact). Chunks with less work than
+:data:`PARALLEL_MIN_PAIR_COLUMNS` / :data:`PARALLEL_MIN_ELEMENTS` stay on the caller.
 """
 
 from __future__ import annotations
@@ -31,6 +46,13 @@ from bridgedyn.solvers.modal_kernels import FAST
 #: level's block length over the next one's.
 MAX_CHILDREN = 64
 
+#: Least work for the threads (below it a chunk stays on the calling thread: a parallel
+#: region costs ~2-5 µs idle, a scheduler's time slice when the cores are busy): pairs ×
+#: state columns for :func:`refine_chunk` (~1.6 ns each on one thread, the paper's bridge,
+#: every mode: 2¹⁶ is ~0.1 ms), rows × columns for :func:`chord_residuals` (~0.7 ns each).
+PARALLEL_MIN_PAIR_COLUMNS = 2 ** 16
+PARALLEL_MIN_ELEMENTS = 2 ** 17
+
 #: Relative widening of every bound (of the output's scale |c_r| · max|x|): covers the
 #: round-off of dot products of up to ~10⁴ terms.
 TOLERANCE = 1e-11
@@ -42,30 +64,49 @@ def block_ends(n_t: int, length: int) -> np.ndarray:
     return np.append(ends, max(n_t - 1, 0)).astype(np.int64)
 
 
-@nb.njit(cache=True, fastmath=FAST)
 def chord_residuals(X, bounds, out, xmax):
     """``out[k, j] = max_t |X[t, j] − chord_j(t)|`` over ``bounds[k] ≤ t ≤ bounds[k+1]``,
     and ``xmax[j] = max(xmax[j], max_t |X[t, j]|)`` over every row of X, in one sweep of X
-    (the rows outside the blocks, none when the chunks are aligned, apart)."""
+    (the rows outside the blocks, none when the chunks are aligned, apart).
+
+    X (rows, nc) is a chunk of states, bounds (n_b + 1,) the blocks' first steps and the
+    last one (rows of X), out (n_b, nc) and xmax (nc,) in X's units. Runs on the threads
+    numba may use (``numba.get_num_threads()``): with more than one, the blocks are shared
+    out and each thread's largest values merged after (a maximum is exact: the same bits
+    as one thread)."""
+    threads = nb.get_num_threads()
+    if threads > 1 and bounds.size > 2 and X.size >= PARALLEL_MIN_ELEMENTS:
+        _chord_residuals_parallel(X, bounds, out, xmax, threads)
+    else:
+        _chord_residuals_serial(X, bounds, out, xmax)
+
+
+@nb.njit(cache=True, fastmath=FAST)
+def _chord_block(X, a, b, first, o, xmax):
+    """One block of :func:`chord_residuals`: o (nc,) its residuals over the steps a .. b,
+    xmax updated with its rows (from a if ``first``, else from a + 1)."""
     nc = X.shape[1]
-    for k in range(bounds.size - 1):
-        a, b = bounds[k], bounds[k + 1]
-        o = out[k]
+    for j in range(nc):
+        o[j] = 0.0
+    inv = 1.0 / (b - a) if b > a else 0.0
+    for t in range(a if first else a + 1, b + 1):
+        w = (t - a) * inv
+        inner = a < t < b
         for j in range(nc):
-            o[j] = 0.0
-        inv = 1.0 / (b - a) if b > a else 0.0
-        for t in range(a if k == 0 else a + 1, b + 1):
-            w = (t - a) * inv
-            inner = a < t < b
-            for j in range(nc):
-                x = X[t, j]
-                v = abs(x)
-                if v > xmax[j]:
-                    xmax[j] = v
-                if inner:
-                    d = abs(x - (X[a, j] + w * (X[b, j] - X[a, j])))
-                    if d > o[j]:
-                        o[j] = d
+            x = X[t, j]
+            v = abs(x)
+            if v > xmax[j]:
+                xmax[j] = v
+            if inner:
+                d = abs(x - (X[a, j] + w * (X[b, j] - X[a, j])))
+                if d > o[j]:
+                    o[j] = d
+
+
+@nb.njit(cache=True)
+def _chord_outside(X, bounds, xmax):
+    """xmax updated with the rows of X outside the blocks."""
+    nc = X.shape[1]
     lo, hi = (bounds[0], bounds[bounds.size - 1] + 1) if bounds.size > 1 else (0, 0)
     for t in range(X.shape[0]):
         if t < lo or t >= hi:
@@ -73,6 +114,34 @@ def chord_residuals(X, bounds, out, xmax):
                 v = abs(X[t, j])
                 if v > xmax[j]:
                     xmax[j] = v
+
+
+@nb.njit(cache=True)
+def _chord_residuals_serial(X, bounds, out, xmax):
+    """:func:`chord_residuals` on the calling thread."""
+    for k in range(bounds.size - 1):
+        _chord_block(X, bounds[k], bounds[k + 1], k == 0, out[k], xmax)
+    _chord_outside(X, bounds, xmax)
+
+
+@nb.njit(cache=True, parallel=True)
+def _chord_residuals_parallel(X, bounds, out, xmax, threads):
+    """:func:`chord_residuals` on numba's threads: contiguous runs of blocks, one per
+    thread (``threads``: numba's thread count, passed in: a compiled call of
+    ``get_num_threads`` would keep the function out of the cache), each with its own
+    largest values, merged after."""
+    n_b = bounds.size - 1
+    n_g = min(threads, n_b)
+    nc = X.shape[1]
+    xm = np.zeros((n_g, nc))
+    for g in nb.prange(n_g):
+        for k in range(g * n_b // n_g, (g + 1) * n_b // n_g):
+            _chord_block(X, bounds[k], bounds[k + 1], k == 0, out[k], xm[g])
+    for g in range(n_g):
+        for j in range(nc):
+            if xm[g, j] > xmax[j]:
+                xmax[j] = xm[g, j]
+    _chord_outside(X, bounds, xmax)
 
 
 @nb.njit(cache=True)
@@ -308,37 +377,121 @@ def refine_block(X, t0, owned, levels, pairs, A, B, live, tail, y0, y1, bound, t
                 comp_val[r, s] = _dot(cc, X, bb_t)
 
 
-@nb.njit(cache=True)
 def refine_chunk(X, t_start, ends, b_first, b_stop, pair_ptr, pairs, levels, A, B, lag,
                  live_ptr, live, z_ptr, Z, E, tail, E1, bound, tol, best, step, comp,
                  comp_val):
     """:func:`refine_block` on every block b_first .. b_stop − 1 of the chunk X (rows from
     step t_start) that has pairs. With ``lag``, a block's state is its rows of X, then its
     live loads' lag (Z from ``z_ptr[b]``, (n + 1, n_live)) and the decay E^τ of the others
-    (their output vector ``tail[b]``)."""
+    (their output vector ``tail[b]``).
+
+    Runs on the threads numba may use (``numba.get_num_threads()``). With more than one,
+    the rows are shared out (contiguous runs of rows of about equal pair counts), each
+    thread walking the blocks in time order for its rows only: each (row, sense) meets the
+    same blocks, thresholds and best values as on one thread, so the result is the same to
+    the last bit."""
+    threads = nb.get_num_threads()
+    n_pairs = pair_ptr[b_stop] - pair_ptr[b_first]
+    if threads > 1 and n_pairs > 1 and n_pairs * X.shape[1] >= PARALLEL_MIN_PAIR_COLUMNS:
+        _refine_chunk_parallel(X, t_start, ends, b_first, b_stop, pair_ptr, pairs, levels, A,
+                               B, lag, live_ptr, live, z_ptr, Z, E, tail, E1, bound, tol, best,
+                               step, comp, comp_val, threads)
+    else:
+        _refine_chunk_serial(X, t_start, ends, b_first, b_stop, pair_ptr, pairs, levels, A, B,
+                             lag, live_ptr, live, z_ptr, Z, E, tail, E1, bound, tol, best,
+                             step, comp, comp_val)
+
+
+@nb.njit(cache=True)
+def _lag_state(X, a, n, Z, base, nl, E, Xb):
+    """Xb (n + 1, m + nl + 1): the block's rows a .. a + n of X, its live loads' lag (Z
+    from ``base``) and the decay E^τ (module notes)."""
     m = X.shape[1]
-    n_b = ends.size - 1
-    no_live = np.zeros(0, dtype=np.int64)
-    no_tail = np.zeros(0)
+    for t in range(n + 1):
+        for j in range(m):
+            Xb[t, j] = X[a + t, j]
+        for i in range(nl):
+            Xb[t, m + i] = Z[base + t * nl + i]
+        Xb[t, m + nl] = E ** t
+
+
+@nb.njit(cache=True, inline="always")
+def _refine_one(X, t_start, ends, b, q0, q1, pairs, levels, A, B, lag, live_ptr, live, z_ptr, Z,
+                E, tail, E1, bound, tol, best, step, comp, comp_val):
+    """:func:`refine_block` on block b of the chunk for the pairs q0 .. q1 − 1 (its state
+    built here: the chunk's rows, with the lag columns if ``lag``)."""
+    m = X.shape[1]
+    a, n = ends[b] - t_start, ends[b + 1] - ends[b]
+    owned = n + 1 if b == ends.size - 2 else n
+    if lag:
+        lo, hi = live_ptr[b], live_ptr[b + 1]
+        Xb = np.empty((n + 1, m + hi - lo + 1))
+        _lag_state(X, a, n, Z, z_ptr[b], hi - lo, E, Xb)
+        refine_block(Xb, ends[b], owned, levels, pairs[q0:q1], A, B, live[lo:hi], tail[b],
+                     E1[b], E1[b + 1], bound, tol, best, step, comp, comp_val)
+    else:
+        refine_block(X[a:a + n + 1], ends[b], owned, levels, pairs[q0:q1], A, B,
+                     np.zeros(0, dtype=np.int64), np.zeros(0), E1[b], E1[b + 1], bound, tol,
+                     best, step, comp, comp_val)
+
+
+@nb.njit(cache=True)
+def _refine_chunk_serial(X, t_start, ends, b_first, b_stop, pair_ptr, pairs, levels, A, B, lag,
+                         live_ptr, live, z_ptr, Z, E, tail, E1, bound, tol, best, step, comp,
+                         comp_val):
+    """:func:`refine_chunk` on the calling thread."""
     for b in range(b_first, b_stop):
-        p0, p1 = pair_ptr[b], pair_ptr[b + 1]
-        if p1 == p0:
-            continue
-        a, n = ends[b] - t_start, ends[b + 1] - ends[b]
-        owned = n + 1 if b == n_b - 1 else n
-        if lag:
-            lo, hi = live_ptr[b], live_ptr[b + 1]
-            nl = hi - lo
-            Xb = np.empty((n + 1, m + nl + 1))
-            base = z_ptr[b]
-            for t in range(n + 1):
-                for j in range(m):
-                    Xb[t, j] = X[a + t, j]
-                for i in range(nl):
-                    Xb[t, m + i] = Z[base + t * nl + i]
-                Xb[t, m + nl] = E ** t
-            refine_block(Xb, ends[b], owned, levels, pairs[p0:p1], A, B, live[lo:hi], tail[b],
-                         E1[b], E1[b + 1], bound, tol, best, step, comp, comp_val)
+        if pair_ptr[b + 1] > pair_ptr[b]:
+            _refine_one(X, t_start, ends, b, pair_ptr[b], pair_ptr[b + 1], pairs, levels, A, B,
+                        lag, live_ptr, live, z_ptr, Z, E, tail, E1, bound, tol, best, step,
+                        comp, comp_val)
+
+
+@nb.njit(cache=True)
+def row_split(pairs, p0, p1, n_rows, n_parts):
+    """Boundaries (n_parts + 1,) of contiguous runs of rows with about equal numbers of the
+    pairs p0 .. p1 − 1: part k takes the rows split[k] ≤ r < split[k + 1]."""
+    cum = np.zeros(n_rows + 1, dtype=np.int64)
+    for p in range(p0, p1):
+        cum[pairs[p, 0] + 1] += 1
+    for r in range(n_rows):
+        cum[r + 1] += cum[r]
+    split = np.empty(n_parts + 1, dtype=np.int64)
+    split[0], split[n_parts] = 0, n_rows
+    r = 0
+    for k in range(1, n_parts):
+        goal = (cum[n_rows] * k + n_parts - 1) // n_parts     # pairs before part k
+        while r < n_rows and cum[r] < goal:
+            r += 1
+        split[k] = r
+    return split
+
+
+@nb.njit(cache=True)
+def _first_row_at(pairs, p0, p1, row):
+    """The first of the pairs p0 .. p1 − 1 (sorted by row) whose row is ≥ ``row``."""
+    while p0 < p1:
+        mid = (p0 + p1) // 2
+        if pairs[mid, 0] < row:
+            p0 = mid + 1
         else:
-            refine_block(X[a:a + n + 1], ends[b], owned, levels, pairs[p0:p1], A, B, no_live,
-                         no_tail, E1[b], E1[b + 1], bound, tol, best, step, comp, comp_val)
+            p1 = mid
+    return p0
+
+
+@nb.njit(cache=True, parallel=True)
+def _refine_chunk_parallel(X, t_start, ends, b_first, b_stop, pair_ptr, pairs, levels, A, B,
+                           lag, live_ptr, live, z_ptr, Z, E, tail, E1, bound, tol, best, step,
+                           comp, comp_val, threads):
+    """:func:`refine_chunk` on ``threads`` threads (numba's count, passed in as in
+    :func:`_chord_residuals_parallel`), the rows shared out (:func:`row_split`). Each
+    thread builds the lag states and sub-block residuals of its own blocks (one parallel
+    region a chunk: module notes)."""
+    split = row_split(pairs, pair_ptr[b_first], pair_ptr[b_stop], best.shape[0], threads)
+    for k in nb.prange(threads):
+        for b in range(b_first, b_stop):
+            q0 = _first_row_at(pairs, pair_ptr[b], pair_ptr[b + 1], split[k])
+            q1 = _first_row_at(pairs, q0, pair_ptr[b + 1], split[k + 1])
+            if q1 > q0:
+                _refine_one(X, t_start, ends, b, q0, q1, pairs, levels, A, B, lag, live_ptr,
+                            live, z_ptr, Z, E, tail, E1, bound, tol, best, step, comp, comp_val)
