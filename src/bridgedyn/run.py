@@ -24,6 +24,7 @@ from bridgedyn.errors import InputError
 from bridgedyn.inputs.bridge import ImportedBridgeInput
 from bridgedyn.inputs.scenario import Scenario
 from bridgedyn.sizing import check_run_size, check_scenario
+from bridgedyn.threads import blas_threads, check_threads, numba_threads, run_threads
 from bridgedyn.units import kmh_to_ms
 
 #: Road beyond the vehicle's extreme wheels at both ends of the path [m], so that
@@ -261,7 +262,7 @@ def prepare_bridge(scenario: Scenario) -> ScenarioBridge:
 
 def run_scenario(scenario: Scenario, *, speeds_kmh: list[float] | None = None,
                  progress: Callable[[RunProgress], None] | None = None,
-                 bridge: ScenarioBridge | None = None) -> RunResult:
+                 bridge: ScenarioBridge | None = None, threads: int | None = None) -> RunResult:
     """Analyse a scenario at each of its speeds.
 
     Parameters
@@ -276,6 +277,12 @@ def run_scenario(scenario: Scenario, *, speeds_kmh: list[float] | None = None,
         The bridge already prepared (:func:`prepare_bridge`) from a scenario with the same
         :func:`bridge_key` (a study's worker keeps it between runs); only the run's size
         is checked again. Default: prepared here.
+    threads : int, optional
+        Threads of the run's compiled kernels and, inside the modal transient, of its dense
+        products (numba's threads for the calling thread, restored after; BLAS stays at one
+        thread elsewhere). Default :func:`bridgedyn.threads.run_threads`: ``BRIDGEDYN_THREADS``
+        or the CPUs this process may use. A process running several runs at once (a study's
+        worker) gives each 1.
 
     Returns
     -------
@@ -285,10 +292,18 @@ def run_scenario(scenario: Scenario, *, speeds_kmh: list[float] | None = None,
     ------
     InputError
         When the scenario cannot be run (no bridge, a lane outside the deck,
-        a bridge shorter than the vehicle, ...), naming the key path.
+        a bridge shorter than the vehicle, ...), naming the key path; ``threads`` (or
+        ``BRIDGEDYN_THREADS``) not a whole number from 1 to numba's thread count.
     ValueError
         When ``bridge`` was prepared from another bridge.
     """
+    n = run_threads() if threads is None else check_threads("threads", threads)
+    with numba_threads(n), blas_threads(1):
+        return _run_speeds(scenario, speeds_kmh, progress, bridge)
+
+
+def _run_speeds(scenario: Scenario, speeds_kmh, progress, bridge) -> RunResult:
+    """:func:`run_scenario`'s work, its threads set."""
     from bridgedyn.vehicle import vehicle_modes as compute_vehicle_modes
 
     if speeds_kmh is not None:

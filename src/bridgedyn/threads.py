@@ -1,16 +1,28 @@
-"""One BLAS thread per process, set before NumPy loads.
+"""The threads of a run: one BLAS thread per process by default, the run's own threads inside.
 
 bridgedyn's hot loops are sparse or banded solves and small dense products, which
 gain nothing from threaded BLAS; on a small machine shared with other work the
 threads compete and a run becomes 5-10 times slower (measured on 2 cores: the 30
 modes of the paper's bridge in 0.05 s with one thread, 0.6 s with OpenBLAS's
 default under load). The command line and the study workers therefore ask for
-one thread; a user who sets these variables keeps their own values.
+one thread (:func:`limit_blas_threads`); a user who sets these variables keeps their own
+values.
+
+A run itself (:func:`bridgedyn.run.run_scenario`) uses :func:`run_threads` threads for its
+compiled kernels (numba's threads, set per calling thread by :func:`numba_threads`) and,
+inside the modal transient only, for the dense products of its envelope search
+(:func:`blas_threads`): work split into a few large pieces, where two threads gain
+1.6-1.9x. A study's workers run one thread each (their parallelism is the workers').
 """
 
 from __future__ import annotations
 
 import os
+import threading
+from collections.abc import Iterator
+from contextlib import contextmanager
+
+from bridgedyn.errors import InputError
 
 #: The thread-count variables of the BLAS/OpenMP libraries NumPy and SciPy may use.
 SINGLE_THREAD_ENV: dict[str, str] = {
@@ -18,8 +30,120 @@ SINGLE_THREAD_ENV: dict[str, str] = {
     "VECLIB_MAXIMUM_THREADS": "1", "NUMEXPR_NUM_THREADS": "1",
 }
 
+#: The environment variable that sets a run's threads (:func:`run_threads`).
+THREADS_ENV = "BRIDGEDYN_THREADS"
+
 
 def limit_blas_threads() -> None:
     """Default every BLAS thread count to 1 unless the user set it (call before NumPy loads)."""
     for key, value in SINGLE_THREAD_ENV.items():
         os.environ.setdefault(key, value)
+
+
+def max_threads() -> int:
+    """The most threads a run may use: numba's ``NUMBA_NUM_THREADS`` (its pool's size, by
+    default the machine's CPUs; ``numba.set_num_threads`` refuses more)."""
+    import numba
+
+    return int(numba.config.NUMBA_NUM_THREADS)
+
+
+def check_threads(field: str, value) -> int:
+    """``value`` as a number of threads (an integer 1 .. :func:`max_threads`), else an
+    :class:`InputError` naming ``field``."""
+    top = max_threads()
+    allowed = (f"must be a whole number of threads from 1 to {top} (numba's NUMBA_NUM_THREADS, "
+               f"by default this machine's CPUs)")
+    if isinstance(value, bool):
+        raise InputError(field, value, allowed)
+    try:
+        n = int(str(value).strip()) if isinstance(value, str) else int(value)
+    except (TypeError, ValueError):
+        raise InputError(field, value, allowed) from None
+    if n != value and not isinstance(value, str):      # 1.5 is not a number of threads
+        raise InputError(field, value, allowed)
+    if not 1 <= n <= top:
+        raise InputError(field, value, allowed)
+    return n
+
+
+def run_threads() -> int:
+    """The threads a run's compiled kernels and dense products use: ``BRIDGEDYN_THREADS``
+    if set (checked: :func:`check_threads`), else the CPUs this process may run on
+    (``os.sched_getaffinity``), at most :func:`max_threads`.
+
+    Raises
+    ------
+    InputError
+        ``BRIDGEDYN_THREADS`` is not a whole number from 1 to :func:`max_threads`.
+    """
+    text = os.environ.get(THREADS_ENV)
+    if text is not None:
+        return check_threads(THREADS_ENV, text)
+    try:
+        cores = len(os.sched_getaffinity(0))
+    except AttributeError:                  # not on Linux
+        cores = os.cpu_count() or 1
+    return max(1, min(cores, max_threads()))
+
+
+@contextmanager
+def numba_threads(n: int) -> Iterator[int]:
+    """numba's threads for the calling thread set to ``n`` (a checked count) inside the block,
+    restored after. ``numba.set_num_threads`` is per calling thread: runs in other threads
+    keep their own."""
+    import numba
+
+    before = numba.get_num_threads()
+    numba.set_num_threads(n)
+    try:
+        yield n
+    finally:
+        numba.set_num_threads(before)
+
+
+_blas_lock = threading.Lock()
+_blas_state: dict = {"libs": None, "before": None, "asked": {}}
+
+
+@contextmanager
+def blas_threads(n: int) -> Iterator[int]:
+    """The BLAS libraries (threadpoolctl, ``user_api="blas"``) at ``n`` threads inside the
+    block, restored after.
+
+    BLAS's thread count is the process's, not the calling thread's. Blocks nest (the inner
+    one's count inside it); blocks in several threads at once give BLAS the largest count
+    any of them asks for (each thread's innermost block), and the count the process had
+    before the first comes back after the last. The count changes the dense products'
+    round-off (OpenBLAS splits them differently: ~1e-16 of their size), nothing more.
+    """
+    me = threading.get_ident()
+    with _blas_lock:
+        state = _blas_state
+        if state["libs"] is None:            # found once (~1 ms), then ~10 µs a block
+            from threadpoolctl import ThreadpoolController
+
+            state["libs"] = ThreadpoolController().select(user_api="blas").lib_controllers
+        if not state["asked"]:
+            state["before"] = [lib.get_num_threads() for lib in state["libs"]]
+        state["asked"].setdefault(me, []).append(n)
+        _set_blas(state)
+    try:
+        yield n
+    finally:
+        with _blas_lock:
+            stack = state["asked"][me]
+            stack.pop()
+            if not stack:
+                del state["asked"][me]
+            _set_blas(state)
+
+
+def _set_blas(state: dict) -> None:
+    """BLAS at the largest count the threads' innermost blocks ask, or back as it was."""
+    asked = state["asked"]
+    counts = ([max(stack[-1] for stack in asked.values())] * len(state["libs"]) if asked
+              else state["before"])
+    for lib, k in zip(state["libs"], counts, strict=True):
+        if lib.get_num_threads() != k:
+            lib.set_num_threads(k)

@@ -30,6 +30,70 @@ import numpy as np
 FAST = {"reassoc", "contract"}
 
 
+#: Modes (or steps) a thread's block starts on a multiple of: 8 float64 = one 64-byte cache
+#: line, so that two threads never write the same line of a row (mode blocks).
+ALIGN = 8
+
+
+@nb.njit(cache=True)
+def thread_blocks(n, n_threads, align):
+    """Bounds (n_blocks + 1,) of at most ``n_threads`` blocks of ``0 .. n``, as equal as the
+    alignment allows, each starting on a multiple of ``align`` (one block when n is small)."""
+    per = -(-n // max(n_threads, 1))
+    per = max(-(-per // align) * align, align)
+    n_b = max(-(-n // per), 1)
+    bounds = np.empty(n_b + 1, dtype=np.int64)
+    for b in range(n_b):
+        bounds[b] = b * per
+    bounds[n_b] = n
+    return bounds
+
+
+@nb.njit(cache=True, fastmath=FAST)
+def _recurrence_modes(j0, j1, coef, p, phi, indptr, indices, data, state, t0, Q, Qd, Qdd):
+    """:func:`modal_recurrence` of the modes ``j0 .. j1 − 1`` alone (the others untouched)."""
+    p00, p01, p10, p11 = coef[0, j0:j1].copy(), coef[1, j0:j1].copy(), \
+        coef[2, j0:j1].copy(), coef[3, j0:j1].copy()
+    g0q, g0v, g1q, g1v = coef[4, j0:j1].copy(), coef[5, j0:j1].copy(), \
+        coef[6, j0:j1].copy(), coef[7, j0:j1].copy()
+    c2, w2 = coef[8, j0:j1].copy(), coef[9, j0:j1].copy()
+    q, qd, pp = state[0, j0:j1].copy(), state[1, j0:j1].copy(), state[2, j0:j1].copy()
+    m = j1 - j0
+    given = p.shape[0] > 0
+    keep_v = Qd.shape[0] > 0
+    keep_a = Qdd.shape[0] > 0
+    pi = np.empty(m)
+    for i in range(Q.shape[0]):
+        t = t0 + i
+        if given:
+            pi[:] = p[i, j0:j1]
+        else:
+            pi[:] = 0.0
+            for k in range(indptr[t], indptr[t + 1]):
+                f = data[k]
+                row = phi[indices[k], j0:j1]
+                for j in range(m):
+                    pi[j] += f * row[j]
+        if t > 0:
+            for j in range(m):
+                qn = p00[j] * q[j] + p01[j] * qd[j] + g0q[j] * pp[j] + g1q[j] * pi[j]
+                vn = p10[j] * q[j] + p11[j] * qd[j] + g0v[j] * pp[j] + g1v[j] * pi[j]
+                q[j], qd[j] = qn, vn
+        Qi = Q[i, j0:j1]
+        for j in range(m):
+            Qi[j] = q[j]
+            pp[j] = pi[j]
+        if keep_a:
+            Ai = Qdd[i, j0:j1]
+            for j in range(m):
+                Ai[j] = pi[j] - c2[j] * qd[j] - w2[j] * q[j]
+        if keep_v:
+            Qd[i, j0:j1] = qd
+    state[0, j0:j1] = q
+    state[1, j0:j1] = qd
+    state[2, j0:j1] = pp
+
+
 @nb.njit(cache=True, fastmath=FAST)
 def modal_recurrence(coef, p, phi, indptr, indices, data, state, t0, Q, Qd, Qdd):
     """Advance every mode over the chunk of steps ``t0 .. t0 + c − 1`` (c = Q.shape[0]).
@@ -40,42 +104,38 @@ def modal_recurrence(coef, p, phi, indptr, indices, data, state, t0, Q, Qd, Qdd)
     t0 − 1 (at t0 = 0: q0, q'0, unused), updated in place. Q, Qd, Qdd (c, m): q, q', q''
     at the steps (Qd or Qdd of shape (0, m): not kept).
     """
-    m = coef.shape[1]
-    p00, p01, p10, p11 = coef[0].copy(), coef[1].copy(), coef[2].copy(), coef[3].copy()
-    g0q, g0v, g1q, g1v = coef[4].copy(), coef[5].copy(), coef[6].copy(), coef[7].copy()
-    c2, w2 = coef[8].copy(), coef[9].copy()
-    q, qd, pp = state[0].copy(), state[1].copy(), state[2].copy()
-    given = p.shape[0] > 0
-    keep_v = Qd.shape[0] > 0
-    keep_a = Qdd.shape[0] > 0
-    pi = np.empty(m)
-    for i in range(Q.shape[0]):
-        t = t0 + i
-        if given:
-            pi[:] = p[i]
-        else:
-            pi[:] = 0.0
-            for k in range(indptr[t], indptr[t + 1]):
-                f = data[k]
-                row = phi[indices[k]]
-                for j in range(m):
-                    pi[j] += f * row[j]
-        if t > 0:
-            for j in range(m):
-                qn = p00[j] * q[j] + p01[j] * qd[j] + g0q[j] * pp[j] + g1q[j] * pi[j]
-                vn = p10[j] * q[j] + p11[j] * qd[j] + g0v[j] * pp[j] + g1v[j] * pi[j]
-                q[j], qd[j] = qn, vn
+    _recurrence_modes(0, coef.shape[1], coef, p, phi, indptr, indices, data, state, t0, Q, Qd,
+                      Qdd)
+
+
+@nb.njit(cache=True, fastmath=FAST, parallel=True)
+def modal_recurrence_parallel(coef, p, phi, indptr, indices, data, state, t0, Q, Qd, Qdd,
+                              n_threads):
+    """:func:`modal_recurrence` on ``n_threads`` of numba's threads (numba's current number,
+    ``numba.get_num_threads()``, passed in: the function is then cacheable), one block of
+    modes each (the modes are independent: the same numbers as one thread, bit for bit)."""
+    bounds = thread_blocks(coef.shape[1], n_threads, ALIGN)
+    for b in nb.prange(bounds.size - 1):
+        _recurrence_modes(bounds[b], bounds[b + 1], coef, p, phi, indptr, indices, data, state,
+                          t0, Q, Qd, Qdd)
+
+
+@nb.njit(cache=True)
+def _second_difference_steps(i0, i1, Q, before, n_c, h2, R):
+    m = Q.shape[1]
+    for i in range(i0, min(i1, n_c)):
+        prev = before if i == 0 else Q[i - 1]
         for j in range(m):
-            Q[i, j] = q[j]
-            pp[j] = pi[j]
-        if keep_a:
-            for j in range(m):
-                Qdd[i, j] = pi[j] - c2[j] * qd[j] - w2[j] * q[j]
-        if keep_v:
-            Qd[i, :] = qd
-    state[0, :] = q
-    state[1, :] = qd
-    state[2, :] = pp
+            R[i, j] = (Q[i + 1, j] - 2.0 * Q[i, j] + prev[j]) / h2
+
+
+@nb.njit(cache=True)
+def _last_difference(Q, before, rows, h2, R):
+    """The run's last step: the backward difference."""
+    i = rows - 1
+    prev = before if i < 2 else Q[i - 2]
+    for j in range(Q.shape[1]):
+        R[i, j] = (Q[i, j] - 2.0 * Q[i - 1, j] + prev[j]) / h2
 
 
 @nb.njit(cache=True)
@@ -85,20 +145,28 @@ def second_difference(Q, before, t_start, rows, n_t, h2, R):
     run goes on) and ``before`` (m,) (q at t_start − 1; at the start, q_0: the run starts
     from rest); the run's last step (n_t − 1) takes the backward difference. The operations
     in the order of the vectorised expression (no fastmath: the same bits)."""
-    m = Q.shape[1]
     if n_t < 2:
         R[:rows] = 0.0
         return
     n_c = min(rows, n_t - 1 - t_start)               # steps with a next one
-    for i in range(n_c):
-        prev = before if i == 0 else Q[i - 1]
-        for j in range(m):
-            R[i, j] = (Q[i + 1, j] - 2.0 * Q[i, j] + prev[j]) / h2
-    if n_c < rows:                                   # the run's last step
-        i = rows - 1
-        prev = before if i < 2 else Q[i - 2]
-        for j in range(m):
-            R[i, j] = (Q[i, j] - 2.0 * Q[i - 1, j] + prev[j]) / h2
+    _second_difference_steps(0, n_c, Q, before, n_c, h2, R)
+    if n_c < rows:
+        _last_difference(Q, before, rows, h2, R)
+
+
+@nb.njit(cache=True, parallel=True)
+def second_difference_parallel(Q, before, t_start, rows, n_t, h2, R, n_threads):
+    """:func:`second_difference` on ``n_threads`` threads, one block of steps each (the steps
+    are independent: bit for bit)."""
+    if n_t < 2:
+        R[:rows] = 0.0
+        return
+    n_c = min(rows, n_t - 1 - t_start)
+    bounds = thread_blocks(n_c, n_threads, 1)
+    for b in nb.prange(bounds.size - 1):
+        _second_difference_steps(bounds[b], bounds[b + 1], Q, before, n_c, h2, R)
+    if n_c < rows:
+        _last_difference(Q, before, rows, h2, R)
 
 
 @nb.njit(cache=True)
@@ -200,16 +268,13 @@ def lag_blocks(indptr, spos, vals, ends, live_ptr, live, E, b0, b1, BT, z_ptr, Z
 
 
 @nb.njit(cache=True, fastmath=FAST)
-def readouts(Q, t0, phi_D, pos, weights, R, indptr, spos, vals, out):
-    """Step read-outs of the chunk Q (c, m) of steps t0 ..: ``out[:, t] = W_tᵀ u_t`` with
-    ``u_t = Φ_D[pos_t] q_t + R[pos_t, S_t] f_t`` over the loads of step t (CSC ``indptr``,
-    their positions ``spos`` in S and values; R of shape (0, 0): no correction)."""
+def _readout_steps(i0, i1, Q, t0, phi_D, pos, weights, R, indptr, spos, vals, out):
     m = Q.shape[1]
     k_rows = pos.shape[1]
     nq = weights.shape[2]
     correct = R.shape[0] > 0
     u = np.empty(k_rows)
-    for i in range(Q.shape[0]):
+    for i in range(i0, i1):
         t = t0 + i
         qi = Q[i]
         for a in range(k_rows):
@@ -227,6 +292,24 @@ def readouts(Q, t0, phi_D, pos, weights, R, indptr, spos, vals, out):
             for a in range(k_rows):
                 s += weights[t, a, qq] * u[a]
             out[qq, t] = s
+
+
+@nb.njit(cache=True, fastmath=FAST)
+def readouts(Q, t0, phi_D, pos, weights, R, indptr, spos, vals, out):
+    """Step read-outs of the chunk Q (c, m) of steps t0 ..: ``out[:, t] = W_tᵀ u_t`` with
+    ``u_t = Φ_D[pos_t] q_t + R[pos_t, S_t] f_t`` over the loads of step t (CSC ``indptr``,
+    their positions ``spos`` in S and values; R of shape (0, 0): no correction)."""
+    _readout_steps(0, Q.shape[0], Q, t0, phi_D, pos, weights, R, indptr, spos, vals, out)
+
+
+@nb.njit(cache=True, fastmath=FAST, parallel=True)
+def readouts_parallel(Q, t0, phi_D, pos, weights, R, indptr, spos, vals, out, n_threads):
+    """:func:`readouts` on ``n_threads`` threads, one block of steps each (the steps are
+    independent: bit for bit)."""
+    bounds = thread_blocks(Q.shape[0], n_threads, ALIGN)
+    for b in nb.prange(bounds.size - 1):
+        _readout_steps(bounds[b], bounds[b + 1], Q, t0, phi_D, pos, weights, R, indptr, spos,
+                       vals, out)
 
 
 @nb.njit(cache=True, fastmath=FAST)

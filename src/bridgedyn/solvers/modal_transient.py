@@ -23,6 +23,7 @@ Units: those of the integrator (t, kN, m, s).
 
 from __future__ import annotations
 
+import numba
 import numpy as np
 
 from bridgedyn.solvers import envelope as env
@@ -32,10 +33,14 @@ from bridgedyn.solvers.modal_kernels import (
     lag_outputs,
     live_sets,
     modal_recurrence,
+    modal_recurrence_parallel,
     readouts,
+    readouts_parallel,
     second_difference,
+    second_difference_parallel,
 )
 from bridgedyn.solvers.recorder import Extremes, OutputRecorder, Recorded, _RunningExtremes
+from bridgedyn.threads import blas_threads
 
 #: Steps per time chunk at most, and memory [bytes] of one chunk's array of states at most
 #: (chunks are whole multiples of every first-level block length, :data:`CHUNK_ALIGN`).
@@ -64,6 +69,10 @@ KEEP_BYTES = 256 * 2 ** 20
 #: chunks) 1.84 -> 1.71 s a transient, 128 MiB 1.80 s; the direct case's peak resident
 #: memory 670 MB without, 930 MB with 256 MiB held: 128 MiB keeps it well below 1 GB.
 HOLD_BYTES = 128 * 2 ** 20
+
+#: Least work [modes × steps] of a kernel call worth numba's threads (below it, one thread:
+#: a parallel launch costs ~10-50 µs).
+PARALLEL_WORK = 2 ** 15
 
 
 class OutputMaps:
@@ -105,6 +114,9 @@ class RecordedTransient:
         self._held: dict = {}            # chunks computed once, for the later passes
         self._held_bytes = 0
         self._buffers = None
+        # numba's threads of the calling thread (bridgedyn.run.run_scenario sets them): the
+        # kernels' and, during run(), the dense products' (bridgedyn.threads).
+        self.threads = numba.get_num_threads()
         b, a, _ = ms._lag
         self.E, self.b0, self.b1 = -float(a[1]), float(b[0]), float(b[1])
         self._lag()
@@ -174,7 +186,6 @@ class RecordedTransient:
             if self._buffers is None:
                 self._buffers = (np.empty((rows_max, m)), np.empty((rows_max, m)))
             Qbuf, Abuf = self._buffers
-        no_p = np.zeros((0, m))
         for i, (t_start, t_stop, t_end) in enumerate(plan):
             if first:
                 # The recurrence's state, the rows carried over and q before the chunk:
@@ -205,8 +216,7 @@ class RecordedTransient:
                 if not second:
                     A[:k] = carry_a
             if n_rows > k:
-                modal_recurrence(coef, no_p, self.phi, self.indptr, self.indices, self.data,
-                                 state, t_start + k, Q[k:], no_p, A[k:])
+                self._recurrence(coef, state, t_start + k, Q[k:], A[k:])
             carry_q = Q[t_stop - t_start:].copy()
             carry_a = None if second else A[t_stop - t_start:].copy()
             rows = t_stop - t_start + 1
@@ -215,8 +225,11 @@ class RecordedTransient:
                 before = Q[rows - 2].copy()
             elif second:
                 R = np.empty((rows, m)) if self.keep or held else Abuf[:rows]
-                second_difference(Q, Q[0] if before is None else before, t_start, rows, n_t,
-                                  h2, R)
+                args = (Q, Q[0] if before is None else before, t_start, rows, n_t, h2, R)
+                if self._parallel(rows):
+                    second_difference_parallel(*args, self.threads)
+                else:
+                    second_difference(*args)
                 before = Q[rows - 2].copy()
             else:
                 R = A[:rows]
@@ -228,8 +241,27 @@ class RecordedTransient:
                 self._held_bytes += 2 * Q.nbytes
             yield item
 
+    def _parallel(self, steps: int) -> bool:
+        """Whether a kernel call over ``steps`` steps of every mode takes numba's threads."""
+        return self.threads > 1 and steps * self.m >= PARALLEL_WORK
+
+    def _recurrence(self, coef, state, t0, Q, A) -> None:
+        """The recurrence over Q's steps from t0 (the load from F; q' not kept)."""
+        none = np.zeros((0, self.m))
+        args = (coef, none, self.phi, self.indptr, self.indices, self.data, state, t0, Q, none,
+                A)
+        if self._parallel(Q.shape[0]):
+            modal_recurrence_parallel(*args, self.threads)
+        else:
+            modal_recurrence(*args)
+
     # ---------------------------------------------------------------- run
     def run(self) -> Recorded:
+        """The record of the run; its dense products on :attr:`threads` BLAS threads."""
+        with blas_threads(self.threads):
+            return self._run()
+
+    def _run(self) -> Recorded:
         rec, n_t = self.rec, self.n_t
         maps = self.maps
         n_out = rec.fixed_D.shape[0]
@@ -247,7 +279,10 @@ class RecordedTransient:
         for t_start, Q, Qdd in self.chunks(rates=[self.rates is not None] * len(plan)):
             own = Q.shape[0] - (0 if t_start + Q.shape[0] >= n_t else 1)
             for out, args in zip(reads, read_args, strict=True):
-                readouts(Q[:own], t_start, self.phi_D, *args, out)
+                if self._parallel(own):
+                    readouts_parallel(Q[:own], t_start, self.phi_D, *args, out, self.threads)
+                else:
+                    readouts(Q[:own], t_start, self.phi_D, *args, out)
             if self.out is not None:
                 Yd = self.out.first_pass(t_start, Q, own)
                 history[:, t_start:t_start + own] = \
