@@ -58,7 +58,7 @@ def check_threads(field: str, value) -> int:
         raise InputError(field, value, allowed)
     try:
         n = int(str(value).strip()) if isinstance(value, str) else int(value)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise InputError(field, value, allowed) from None
     if n != value and not isinstance(value, str):      # 1.5 is not a number of threads
         raise InputError(field, value, allowed)
@@ -146,4 +146,9 @@ def _set_blas(state: dict) -> None:
               else state["before"])
     for lib, k in zip(state["libs"], counts, strict=True):
         if lib.get_num_threads() != k:
+            # threadpoolctl 3.8 lets only the thread that first set OpenBLAS's (process-wide)
+            # count set it again, silently: these blocks are serialised by _blas_lock.
+            clear = getattr(lib, "clear_controlling_thread", None)
+            if clear is not None:
+                clear(force=True)
             lib.set_num_threads(k)

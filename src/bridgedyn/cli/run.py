@@ -95,6 +95,10 @@ def run(
         "--quiet", "-q", help="No progress bar and no tables; only errors and warnings.")] = False,
     force: Annotated[bool, typer.Option(
         "--force", help="Replace the results of an earlier run in the output folder.")] = False,
+    threads: Annotated[str | None, typer.Option(
+        "--threads", help="Threads of the run's compiled kernels and of the modal transient's "
+                          "dense products (1 to numba's thread count); default: "
+                          "BRIDGEDYN_THREADS or the CPUs this process may use.")] = None,
 ) -> None:
     """Run the iterative vehicle-bridge analysis of a scenario and write its results.
 
@@ -107,8 +111,10 @@ def run(
     from bridgedyn.cli.guard import output_folder, preflight
     from bridgedyn.inputs.scenario import load_scenario
     from bridgedyn.results import store
+    from bridgedyn.threads import check_threads, run_threads
 
     new_speeds = None if speeds is None else parse_speeds(speeds)
+    n_threads = run_threads() if threads is None else check_threads("--threads", threads)
     source = PAPER_CASE if scenario is None else scenario
     sc = load_scenario(source)
     if new_speeds is not None:
@@ -118,11 +124,12 @@ def run(
     results = (store.RESULTS_FILE, store.SUMMARY_FILE, store.PROVENANCE_FILE)
     with output_folder(out, force=force, results=results) as folder:
         preflight(sc)
-        _run_and_write(sc, scenario, folder, speeds, no_figures, quiet, source == PAPER_CASE)
+        _run_and_write(sc, scenario, folder, speeds, no_figures, quiet, source == PAPER_CASE,
+                       n_threads)
 
 
 def _run_and_write(sc, scenario, out: Path, speeds, no_figures: bool, quiet: bool,
-                   reference: bool) -> None:
+                   reference: bool, threads: int) -> None:
     from rich.console import Console
     from rich.markup import escape
     from rich.text import Text
@@ -139,11 +146,11 @@ def _run_and_write(sc, scenario, out: Path, speeds, no_figures: bool, quiet: boo
     results = []
     for scheme in schemes:
         if quiet:
-            results.append(run_scenario(scheme))
+            results.append(run_scenario(scheme, threads=threads))
         else:
             bar = _ProgressBar(err, scheme.analysis.speeds_kmh, scheme.analysis.max_iterations)
             with bar:
-                results.append(run_scenario(scheme, progress=bar))
+                results.append(run_scenario(scheme, progress=bar, threads=threads))
     result = results[0]
     if reference:
         import dataclasses
