@@ -9,10 +9,12 @@ one thread (:func:`limit_blas_threads`); a user who sets these variables keeps t
 values.
 
 A run itself (:func:`bridgedyn.run.run_scenario`) uses :func:`run_threads` threads for its
-compiled kernels (numba's threads, set per calling thread by :func:`numba_threads`) and,
-inside the modal transient only, for the dense products of its envelope search
-(:func:`blas_threads`): work split into a few large pieces, where two threads gain
-1.6-1.9x. A study's workers run one thread each (their parallelism is the workers').
+compiled kernels (numba's threads, set per calling thread by :func:`numba_threads`) and for
+the modal transient's dense products, split between threads that each call BLAS on one
+(:func:`bridgedyn.solvers.modal_transient.dense_product`); BLAS itself stays at one thread
+(:func:`blas_threads`): OpenBLAS's own threads spin after each call, and next to numba's
+threads on a loaded machine made the transient 3-4x slower than one thread. A study's
+workers run one thread each (their parallelism is the workers').
 """
 
 from __future__ import annotations
@@ -32,6 +34,13 @@ SINGLE_THREAD_ENV: dict[str, str] = {
 
 #: The environment variable that sets a run's threads (:func:`run_threads`).
 THREADS_ENV = "BRIDGEDYN_THREADS"
+
+# numba's threads (its "omp" layer, libgomp) wait passively between parallel loops unless the
+# user chose otherwise: libgomp's default spin after each loop took the CPU the run's own
+# serial work needed on a loaded machine (the 80 km/h complete-modal transient on 2 threads,
+# load 4-5 on 2 cores: 4.7-6.1 s and 3.2-4.0 s CPU spinning, 1.7-2.6 s and 1.5 s CPU
+# passive, 1.3-1.4 s on one thread). Read when libgomp loads: numba's first use of threads.
+os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 
 
 def limit_blas_threads() -> None:

@@ -3,9 +3,9 @@
 The kernels split independent work (modes of the recurrence, steps of the read-outs and
 second differences), so two threads give the one-thread numbers bit for bit: the
 references are the serial kernels and the one-thread transient (tolerance 0, exact
-equality). Two BLAS threads split OpenBLAS's dense products differently: their round-off
-(~1e-16 of each product) changes, which the whole transient shows at 1e-13 of each
-quantity's largest value (its own TOL, 1e-10, as the margin).
+equality). The dense products split between threads change OpenBLAS's blocking and so
+their round-off (~1e-16 of each product), which the whole transient shows at 1e-13 of each
+quantity's largest value (test_modal_transient's TOL, 1e-10, as the margin).
 
 The suite runs one thread per process (conftest.py); these tests ask for 2 explicitly.
 """
@@ -221,10 +221,11 @@ def _run(every_mode, rates, **kw):
 @pytest.mark.parametrize("rates", ["modal", "second difference"])
 def test_two_threads_give_the_one_thread_record(every_mode, monkeypatch, rates):
     """Every mode, the refinement recomputing its chunks (KEEP_BYTES = HOLD_BYTES = 0) and
-    every kernel call on the threads (PARALLEL_WORK = 0): with BLAS at one thread the
+    every kernel call on the threads (PARALLEL_WORK = 0): with the dense products whole the
     record (envelopes, steps, companions, histories, rates, read-outs) is the one-thread
-    record bit for bit; with two BLAS threads (the default) it is within 1e-13 of each
-    quantity's largest value (OpenBLAS's products split otherwise) and the steps equal."""
+    record bit for bit; with them split (every product, SPLIT_WORK = 0) it is within 1e-13
+    of each quantity's largest value (OpenBLAS's round-off by the pieces' shapes) and the
+    steps of the extremes are the same."""
     one = _run(every_mode, rates)
     monkeypatch.setattr(modal_transient, "KEEP_BYTES", 0)
     monkeypatch.setattr(modal_transient, "HOLD_BYTES", 0)
@@ -238,12 +239,36 @@ def test_two_threads_give_the_one_thread_record(every_mode, monkeypatch, rates):
 
     monkeypatch.setattr(modal_transient, "modal_recurrence_parallel", counted)
     with th.numba_threads(TWO):
-        two = _run(every_mode, rates)
-        monkeypatch.setattr(modal_transient, "blas_threads", lambda n: th.blas_threads(1))
-        two_blas1 = _run(every_mode, rates)
+        monkeypatch.setattr(modal_transient, "SPLIT_WORK", 2 ** 62)
+        whole = _run(every_mode, rates)
+        monkeypatch.setattr(modal_transient, "SPLIT_WORK", 0)
+        monkeypatch.setattr(modal_transient, "SPLIT_ALIGN", 8)
+        split = _run(every_mode, rates)
     assert calls and set(calls) == {TWO}
-    _assert_same(two, one, tol=1e-13)
-    _assert_same(two_blas1, one, tol=0.0)
+    _assert_same(whole, one, tol=0.0)
+    _assert_same(split, one, tol=1e-13)
+
+
+@pytest.mark.parametrize("shape", [(700, 300, 50), (20, 300, 700), (5, 7, 3)])
+def test_dense_product_split_is_the_product(shape):
+    """Split by its larger side (rows, columns) or whole (too small, or one thread): the
+    product to 1e-14 of its largest value (numpy's, one BLAS call), exact on one thread."""
+    r, k, c = shape
+    rng = np.random.default_rng(r)
+    X, A = rng.standard_normal((r, k)), rng.standard_normal((c, k))
+    ref = X @ A.T
+    for threads, work in ((1, 0), (2, 0), (2, 2 ** 62), (3, 0)):
+        out = np.full((r, c), np.nan)
+        orig = modal_transient.SPLIT_WORK
+        modal_transient.SPLIT_WORK = work
+        try:
+            modal_transient.dense_product(X, A.T, out, threads)
+        finally:
+            modal_transient.SPLIT_WORK = orig
+        if threads == 1 or work:
+            np.testing.assert_array_equal(out, ref)
+        else:
+            np.testing.assert_allclose(out, ref, rtol=0, atol=1e-14 * np.abs(ref).max())
 
 
 # ------------------------------------------------------------------ run_scenario and CLI

@@ -23,6 +23,9 @@ Units: those of the integrator (t, kN, m, s).
 
 from __future__ import annotations
 
+import itertools
+import threading
+
 import numba
 import numpy as np
 
@@ -38,6 +41,7 @@ from bridgedyn.solvers.modal_kernels import (
     readouts_parallel,
     second_difference,
     second_difference_parallel,
+    thread_blocks,
 )
 from bridgedyn.solvers.recorder import Extremes, OutputRecorder, Recorded, _RunningExtremes
 from bridgedyn.threads import blas_threads
@@ -73,6 +77,44 @@ HOLD_BYTES = 128 * 2 ** 20
 #: Least work [modes × steps] of a kernel call worth numba's threads (below it, one thread:
 #: a parallel launch costs ~10-50 µs).
 PARALLEL_WORK = 2 ** 15
+
+
+#: Least work [multiply-adds] of a dense product split between threads, and the alignment
+#: [columns] of the pieces.
+SPLIT_WORK = 2 ** 21
+SPLIT_ALIGN = 64
+
+_pool: dict = {}
+_pool_lock = threading.Lock()
+
+
+def dense_product(X, AT, out, threads: int) -> None:
+    """``out = X @ AT``, on ``threads`` threads: the larger side of ``out`` split into pieces,
+    one BLAS call (one BLAS thread) each, the calling thread taking the first.
+
+    Python threads that wait without spinning, not BLAS's own (OpenBLAS's workers spin
+    after each call: under load, next to numba's threads, a transient was 3-10x slower).
+    Each element's sum is one BLAS kernel's, but OpenBLAS blocks a product by its shape:
+    the pieces' round-off can differ from the whole's (~1e-16 of the product's size).
+    """
+    work = out.size * X.shape[1]
+    if threads < 2 or work < SPLIT_WORK:
+        np.matmul(X, AT, out=out)
+        return
+    rows = out.shape[0] >= out.shape[1]
+    bounds = thread_blocks(out.shape[0 if rows else 1], threads, SPLIT_ALIGN)
+    pieces = [(X[a:b], AT, out[a:b]) if rows else (X, AT[:, a:b], out[:, a:b])
+              for a, b in itertools.pairwise(bounds)]
+    with _pool_lock:
+        pool = _pool.get(threads)
+        if pool is None:
+            from concurrent.futures import ThreadPoolExecutor
+
+            pool = _pool[threads] = ThreadPoolExecutor(threads - 1, "bridgedyn-product")
+    done = [pool.submit(np.matmul, x, a, out=o) for x, a, o in pieces[1:]]
+    np.matmul(*pieces[0][:2], out=pieces[0][2])
+    for f in done:
+        f.result()
 
 
 class OutputMaps:
@@ -257,8 +299,9 @@ class RecordedTransient:
 
     # ---------------------------------------------------------------- run
     def run(self) -> Recorded:
-        """The record of the run; its dense products on :attr:`threads` BLAS threads."""
-        with blas_threads(self.threads):
+        """The record of the run: its kernels and dense products on :attr:`threads` threads
+        (:func:`dense_product`), each BLAS call on one."""
+        with blas_threads(1):
             return self._run()
 
     def _run(self) -> Recorded:
@@ -401,12 +444,14 @@ class _Search:
         bi0, bi1 = self._blocks_in(t_start, X.shape[0])
         last = bi1 == self.n_b
         e_rows = self.ends[bi0:bi1 + (1 if last else 0)] - t_start
-        self.E1[bi0:bi0 + e_rows.size] = X[e_rows] @ maps.A.T
+        threads = run.threads
+        dense_product(X[e_rows], maps.A.T, self.E1[bi0:bi0 + e_rows.size], threads)
         bounds = (self.ends[bi0:bi1 + 1] - t_start).astype(np.int64)
         res = np.empty((bi1 - bi0, X.shape[1]))
         env.chord_residuals(X, bounds, res, self.xmax)
-        self.D1[bi0:bi1] = res @ maps.absA.T
-        Yd = X[:own] @ self.A_dense.T              # time-major (own, n_dense)
+        dense_product(res, maps.absA.T, self.D1[bi0:bi1], threads)
+        Yd = np.empty((own, self.dense.size))      # time-major
+        dense_product(X[:own], self.A_dense.T, Yd, threads)
         if self.lag:
             lag_level1(bi0, bi1, self.ends, run.live_ptr, run.live, run.z_ptr, run.Z, run.E,
                        run.tail, maps.BT, maps.absBT, self.E1, self.D1)
