@@ -205,46 +205,56 @@ def test_thread_blocks_cover_the_range_aligned(n, blocks, align):
 
 # -------------------------------------------------------------------- the whole transient
 @pytest.fixture(scope="module")
-def every_mode():
+def system():
     K, M = _system()
     n_t = 3100
-    return K, M, modal(K, M, K.shape[0]), _moving_load(K.shape[0], n_t), n_t
+    return K, M, _moving_load(K.shape[0], n_t), n_t
 
 
-def _run(every_mode, rates, **kw):
-    K, M, md, F, n_t = every_mode
-    ms = ModalSuperposition(K, M, md, (0.4, 2e-3), 2e-3, rates=rates, **kw)
+def _run(system, n_modes, rates):
+    K, M, F, n_t = system
+    ms = ModalSuperposition(K, M, modal(K, M, n_modes), (0.4, 2e-3), 2e-3, rates=rates)
     return ms.run_recorded(F, _recorder(K.shape[0], n_t))
 
 
 @needs_two
-@pytest.mark.parametrize("rates", ["modal", "second difference"])
-def test_two_threads_give_the_one_thread_record(every_mode, monkeypatch, rates):
-    """Every mode, the refinement recomputing its chunks (KEEP_BYTES = HOLD_BYTES = 0) and
-    every kernel call on the threads (PARALLEL_WORK = 0): with the dense products whole the
-    record (envelopes, steps, companions, histories, rates, read-outs) is the one-thread
-    record bit for bit; with them split (every product, SPLIT_WORK = 0) it is within 1e-13
-    of each quantity's largest value (OpenBLAS's round-off by the pieces' shapes) and the
-    steps of the extremes are the same."""
-    one = _run(every_mode, rates)
+@pytest.mark.parametrize("n_modes, rates", [(48, "modal"), (48, "second difference"),
+                                            (14, "modal")])
+def test_two_threads_give_the_one_thread_record(system, monkeypatch, n_modes, rates):
+    """Every mode (48) or 14 with the static correction's lag, the refinement recomputing
+    its chunks (KEEP_BYTES = HOLD_BYTES = 0) and every kernel call on the threads
+    (PARALLEL_WORK = 0): with the dense products whole the record (envelopes, steps,
+    companions, histories, rates, read-outs) is the one-thread record bit for bit; with them
+    split (every product, SPLIT_WORK = 0) it is within 1e-13 of each quantity's largest
+    value (OpenBLAS's round-off by the pieces' shapes) and the steps of the extremes are
+    the same."""
+    one = _run(system, n_modes, rates)
     monkeypatch.setattr(modal_transient, "KEEP_BYTES", 0)
     monkeypatch.setattr(modal_transient, "HOLD_BYTES", 0)
     monkeypatch.setattr(modal_transient, "PARALLEL_WORK", 0)
     calls = []
-    kernel = modal_transient.modal_recurrence_parallel
+    kernels = {name: getattr(modal_transient, name)
+               for name in ("modal_recurrence_parallel", "readouts_parallel",
+                            "second_difference_parallel", "lag_level1_parallel")}
 
-    def counted(*args):
-        calls.append(args[-1])
-        kernel(*args)
+    def counted(name):
+        def call(*args):
+            calls.append(name)
+            kernels[name](*args)
+        return call
 
-    monkeypatch.setattr(modal_transient, "modal_recurrence_parallel", counted)
+    for name in kernels:
+        monkeypatch.setattr(modal_transient, name, counted(name))
     with th.numba_threads(TWO):
         monkeypatch.setattr(modal_transient, "SPLIT_WORK", 2 ** 62)
-        whole = _run(every_mode, rates)
+        whole = _run(system, n_modes, rates)
         monkeypatch.setattr(modal_transient, "SPLIT_WORK", 0)
         monkeypatch.setattr(modal_transient, "SPLIT_ALIGN", 8)
-        split = _run(every_mode, rates)
-    assert calls and set(calls) == {TWO}
+        split = _run(system, n_modes, rates)
+    used = {"modal_recurrence_parallel", "readouts_parallel",
+            "second_difference_parallel" if rates == "second difference" else
+            "lag_level1_parallel" if n_modes < 48 else "modal_recurrence_parallel"}
+    assert used <= set(calls)
     _assert_same(whole, one, tol=0.0)
     _assert_same(split, one, tol=1e-13)
 

@@ -323,6 +323,16 @@ def lag_level1(b_first, b_stop, ends, live_ptr, live, z_ptr, Z, E, tail, BT, abs
                     b == ends.size - 2, E1, D1)
 
 
+@nb.njit(cache=True, fastmath=FAST, parallel=True)
+def lag_level1_parallel(b_first, b_stop, ends, live_ptr, live, z_ptr, Z, E, tail, BT, absBT,
+                        E1, D1):
+    """:func:`lag_level1` on numba's threads, the blocks shared among them (each writes its
+    own rows of E1 and D1: bit for bit)."""
+    for b in nb.prange(b_first, b_stop):
+        _lag_level1(b, ends, live_ptr, live, z_ptr, Z, E, tail, BT, absBT,
+                    b == ends.size - 2, E1, D1)
+
+
 @nb.njit(cache=True, fastmath=FAST)
 def _lag_level1(b, ends, live_ptr, live, z_ptr, Z, E, tail, BT, absBT, last, E1, D1):
     t0, t1 = ends[b], ends[b + 1]

@@ -33,6 +33,7 @@ from bridgedyn.solvers import envelope as env
 from bridgedyn.solvers.modal_kernels import (
     lag_blocks,
     lag_level1,
+    lag_level1_parallel,
     lag_outputs,
     live_sets,
     modal_recurrence,
@@ -453,8 +454,10 @@ class _Search:
         Yd = np.empty((own, self.dense.size))      # time-major
         dense_product(X[:own], self.A_dense.T, Yd, threads)
         if self.lag:
-            lag_level1(bi0, bi1, self.ends, run.live_ptr, run.live, run.z_ptr, run.Z, run.E,
-                       run.tail, maps.BT, maps.absBT, self.E1, self.D1)
+            # Blocks × loaded DOFs × outputs of work: on the threads when there is enough.
+            level1 = lag_level1_parallel if run._parallel(X.shape[0]) else lag_level1
+            level1(bi0, bi1, self.ends, run.live_ptr, run.live, run.z_ptr, run.Z, run.E,
+                   run.tail, maps.BT, maps.absBT, self.E1, self.D1)
             lag_outputs(self.BT_dense, run.indptr, run.spos, run.data, run.E, run.b0, run.b1,
                         self.lag_state, t_start, Yd)
         if Yd.shape[1]:
