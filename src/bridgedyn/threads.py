@@ -13,7 +13,7 @@ compiled kernels (numba's threads, set per calling thread by :func:`numba_thread
 the modal transient's dense products, split between threads that each call BLAS on one
 (:func:`bridgedyn.solvers.modal_transient.dense_product`); BLAS itself stays at one thread
 (:func:`blas_threads`): OpenBLAS's own threads spin after each call, and next to numba's
-threads on a loaded machine made the transient 3-4x slower than one thread. A study's
+threads on a loaded machine made the transient 3-8x slower than one thread. A study's
 workers run one thread each (their parallelism is the workers').
 """
 
