@@ -20,6 +20,7 @@ workers run one thread each (their parallelism is the workers').
 from __future__ import annotations
 
 import os
+import sys
 import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -58,8 +59,8 @@ def max_threads() -> int:
 
 
 def check_threads(field: str, value) -> int:
-    """``value`` as a number of threads (an integer 1 .. :func:`max_threads`), else an
-    :class:`InputError` naming ``field``."""
+    """``value`` as a number of threads (an integer 1 .. :func:`max_threads`; 1 in a process
+    :func:`forked_after_threads`), else an :class:`InputError` naming ``field``."""
     top = max_threads()
     allowed = (f"must be a whole number of threads from 1 to {top} (numba's NUMBA_NUM_THREADS, "
                f"by default this machine's CPUs)")
@@ -73,13 +74,50 @@ def check_threads(field: str, value) -> int:
         raise InputError(field, value, allowed)
     if not 1 <= n <= top:
         raise InputError(field, value, allowed)
+    if n > 1 and _fork["after_threads"]:
+        raise InputError(field, value, "must be 1 in a process forked after numba's threads "
+                         "started (GNU OpenMP is not fork-safe): start processes with 'spawn'")
     return n
+
+
+_fork = {"after_threads": False}
+
+
+def _forked() -> None:
+    """In a child process: whether the parent had started numba's threads (GNU OpenMP is not
+    fork-safe: numba terminates a child that starts a parallel loop then); the BLAS blocks of
+    the parent's other threads, which the child has not, dropped."""
+    global _blas_lock
+    _blas_lock = threading.Lock()
+    me = threading.get_ident()
+    _blas_state["asked"] = {k: v for k, v in _blas_state["asked"].items() if k == me}
+    numba = sys.modules.get("numba")
+    started = False
+    if numba is not None:
+        parallel = sys.modules.get("numba.np.ufunc.parallel")
+        started = bool(getattr(parallel, "_is_initialized", True))
+    _fork["after_threads"] = _fork["after_threads"] or started
+
+
+def forked_after_threads() -> bool:
+    """Whether this process was forked from one that had started numba's threads: it may run
+    no parallel loop (GNU OpenMP, numba's "omp" layer, is not fork-safe), so one thread."""
+    return _fork["after_threads"]
+
+
+def kernel_threads() -> int:
+    """The threads the compiled kernels take now: numba's count for the calling thread
+    (:func:`numba_threads`), 1 in a process :func:`forked_after_threads`."""
+    import numba
+
+    return 1 if _fork["after_threads"] else numba.get_num_threads()
 
 
 def run_threads() -> int:
     """The threads a run's compiled kernels and dense products use: ``BRIDGEDYN_THREADS``
     if set (checked: :func:`check_threads`), else the CPUs this process may run on
-    (``os.sched_getaffinity``), at most :func:`max_threads`.
+    (``os.sched_getaffinity``), at most :func:`max_threads`; 1 in a process forked after
+    numba's threads started (:func:`forked_after_threads`), whatever the variable says.
 
     Raises
     ------
@@ -88,7 +126,10 @@ def run_threads() -> int:
     """
     text = os.environ.get(THREADS_ENV)
     if text is not None:
-        return check_threads(THREADS_ENV, text)
+        n = check_threads(THREADS_ENV, text)
+        return 1 if _fork["after_threads"] else n
+    if _fork["after_threads"]:
+        return 1
     try:
         cores = len(os.sched_getaffinity(0))
     except AttributeError:                  # not on Linux
@@ -161,3 +202,6 @@ def _set_blas(state: dict) -> None:
             if clear is not None:
                 clear(force=True)
             lib.set_num_threads(k)
+
+
+os.register_at_fork(after_in_child=_forked)

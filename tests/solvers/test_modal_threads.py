@@ -137,6 +137,35 @@ def test_blas_threads_nest_and_concurrent_blocks_take_the_largest():
     assert _blas() == before
 
 
+@needs_two
+@pytest.mark.filterwarnings("ignore::DeprecationWarning")     # fork() of a threaded process
+def test_a_process_forked_after_the_threads_started_runs_one_thread(system):
+    """GNU OpenMP (numba's "omp" layer) is not fork-safe: numba terminates a forked child
+    that starts a parallel loop. A child forked after the threads started takes one thread
+    (run_threads, kernel_threads), refuses more, and runs the transient (serial kernels) to
+    the parent's record bit for bit (exit status 0: every check passed in the child)."""
+    with th.numba_threads(TWO):
+        _thread_ids(8)                           # the threads have started
+        parent = _run(system, 14, "modal")
+        pid = os.fork()
+        if pid == 0:                             # the child: report by the exit status
+            code = 1
+            try:
+                assert th.forked_after_threads() and th.kernel_threads() == 1
+                assert th.run_threads() == 1
+                try:
+                    th.check_threads("threads", TWO)
+                except InputError:
+                    child = _run(system, 14, "modal")
+                    _assert_same(child, parent, tol=0.0)
+                    code = 0
+            finally:
+                os._exit(code)
+        _, status = os.waitpid(pid, 0)
+    assert os.waitstatus_to_exitcode(status) == 0
+    assert not th.forked_after_threads()
+
+
 # ------------------------------------------------------------------------ kernels exact
 def _load(n, n_t, seed=5):
     return sp.random(n, n_t, density=6 / n, format="csc", random_state=seed)

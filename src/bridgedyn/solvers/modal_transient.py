@@ -24,9 +24,9 @@ Units: those of the integrator (t, kN, m, s).
 from __future__ import annotations
 
 import itertools
+import os
 import threading
 
-import numba
 import numpy as np
 
 from bridgedyn.solvers import envelope as env
@@ -45,7 +45,7 @@ from bridgedyn.solvers.modal_kernels import (
     thread_blocks,
 )
 from bridgedyn.solvers.recorder import Extremes, OutputRecorder, Recorded, _RunningExtremes
-from bridgedyn.threads import blas_threads
+from bridgedyn.threads import blas_threads, kernel_threads
 
 #: Steps per time chunk at most, and memory [bytes] of one chunk's array of states at most
 #: (chunks are whole multiples of every first-level block length, :data:`CHUNK_ALIGN`).
@@ -87,6 +87,7 @@ SPLIT_ALIGN = 64
 
 _pool: dict = {}
 _pool_lock = threading.Lock()
+os.register_at_fork(after_in_child=_pool.clear)     # a child has none of the pools' threads
 
 
 def dense_product(X, AT, out, threads: int) -> None:
@@ -158,8 +159,8 @@ class RecordedTransient:
         self._held_bytes = 0
         self._buffers = None
         # numba's threads of the calling thread (bridgedyn.run.run_scenario sets them): the
-        # kernels' and, during run(), the dense products' (bridgedyn.threads).
-        self.threads = numba.get_num_threads()
+        # kernels' and the dense products' (bridgedyn.threads).
+        self.threads = kernel_threads()
         b, a, _ = ms._lag
         self.E, self.b0, self.b1 = -float(a[1]), float(b[0]), float(b[1])
         self._lag()
