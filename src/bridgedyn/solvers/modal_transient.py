@@ -79,7 +79,6 @@ HOLD_BYTES = 128 * 2 ** 20
 #: a parallel launch costs ~10-50 µs).
 PARALLEL_WORK = 2 ** 15
 
-
 #: Least work [multiply-adds] of a dense product split between threads, and the alignment
 #: [columns] of the pieces.
 SPLIT_WORK = 2 ** 21
@@ -95,9 +94,11 @@ def dense_product(X, AT, out, threads: int) -> None:
     one BLAS call (one BLAS thread) each, the calling thread taking the first.
 
     Python threads that wait without spinning, not BLAS's own (OpenBLAS's workers spin
-    after each call: under load, next to numba's threads, a transient was 3-10x slower).
-    Each element's sum is one BLAS kernel's, but OpenBLAS blocks a product by its shape:
-    the pieces' round-off can differ from the whole's (~1e-16 of the product's size).
+    after each call: under load, next to numba's threads, the 80 km/h complete-modal
+    transient took 5.5-7.7 s against 1.4-1.8 s on one thread, 15 Dec 2026). Each element's
+    sum is one BLAS kernel's, but OpenBLAS blocks a product by its shape: the pieces'
+    round-off can differ from the whole's (~1e-16 of the product's size; on the paper case
+    the pieces, split at multiples of :data:`SPLIT_ALIGN`, gave the same bits).
     """
     work = out.size * X.shape[1]
     if threads < 2 or work < SPLIT_WORK:
