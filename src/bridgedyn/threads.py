@@ -61,6 +61,15 @@ def max_threads() -> int:
 def check_threads(field: str, value) -> int:
     """``value`` as a number of threads (an integer 1 .. :func:`max_threads`; 1 in a process
     :func:`forked_after_threads`), else an :class:`InputError` naming ``field``."""
+    n = _count(field, value)
+    if n > 1 and _fork["after_threads"]:
+        raise InputError(field, value, "must be 1 in a process forked after numba's threads "
+                         "started (GNU OpenMP is not fork-safe): start processes with 'spawn'")
+    return n
+
+
+def _count(field: str, value) -> int:
+    """``value`` as an integer 1 .. :func:`max_threads`, else an InputError naming field."""
     top = max_threads()
     allowed = (f"must be a whole number of threads from 1 to {top} (numba's NUMBA_NUM_THREADS, "
                f"by default this machine's CPUs)")
@@ -74,9 +83,6 @@ def check_threads(field: str, value) -> int:
         raise InputError(field, value, allowed)
     if not 1 <= n <= top:
         raise InputError(field, value, allowed)
-    if n > 1 and _fork["after_threads"]:
-        raise InputError(field, value, "must be 1 in a process forked after numba's threads "
-                         "started (GNU OpenMP is not fork-safe): start processes with 'spawn'")
     return n
 
 
@@ -91,11 +97,9 @@ def _forked() -> None:
     _blas_lock = threading.Lock()
     me = threading.get_ident()
     _blas_state["asked"] = {k: v for k, v in _blas_state["asked"].items() if k == me}
-    numba = sys.modules.get("numba")
-    started = False
-    if numba is not None:
-        parallel = sys.modules.get("numba.np.ufunc.parallel")
-        started = bool(getattr(parallel, "_is_initialized", True))
+    # numba's record that it launched its threads (unknown: assume it did).
+    parallel = sys.modules.get("numba.np.ufunc.parallel")
+    started = parallel is not None and bool(getattr(parallel, "_is_initialized", True))
     _fork["after_threads"] = _fork["after_threads"] or started
 
 
@@ -125,11 +129,11 @@ def run_threads() -> int:
         ``BRIDGEDYN_THREADS`` is not a whole number from 1 to :func:`max_threads`.
     """
     text = os.environ.get(THREADS_ENV)
-    if text is not None:
-        n = check_threads(THREADS_ENV, text)
-        return 1 if _fork["after_threads"] else n
+    n = None if text is None else _count(THREADS_ENV, text)
     if _fork["after_threads"]:
         return 1
+    if n is not None:
+        return n
     try:
         cores = len(os.sched_getaffinity(0))
     except AttributeError:                  # not on Linux

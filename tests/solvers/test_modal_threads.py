@@ -152,6 +152,7 @@ def test_a_process_forked_after_the_threads_started_runs_one_thread(system):
             code = 1
             try:
                 assert th.forked_after_threads() and th.kernel_threads() == 1
+                os.environ[th.THREADS_ENV] = str(TWO)      # the parent's setting: not here
                 assert th.run_threads() == 1
                 try:
                     th.check_threads("threads", TWO)
