@@ -23,19 +23,29 @@ Units: those of the integrator (t, kN, m, s).
 
 from __future__ import annotations
 
+import itertools
+import os
+import threading
+
 import numpy as np
 
 from bridgedyn.solvers import envelope as env
 from bridgedyn.solvers.modal_kernels import (
     lag_blocks,
     lag_level1,
+    lag_level1_parallel,
     lag_outputs,
     live_sets,
     modal_recurrence,
+    modal_recurrence_parallel,
     readouts,
+    readouts_parallel,
     second_difference,
+    second_difference_parallel,
+    thread_blocks,
 )
 from bridgedyn.solvers.recorder import Extremes, OutputRecorder, Recorded, _RunningExtremes
+from bridgedyn.threads import blas_threads, kernel_threads
 
 #: Steps per time chunk at most, and memory [bytes] of one chunk's array of states at most
 #: (chunks are whole multiples of every first-level block length, :data:`CHUNK_ALIGN`).
@@ -64,6 +74,50 @@ KEEP_BYTES = 256 * 2 ** 20
 #: chunks) 1.84 -> 1.71 s a transient, 128 MiB 1.80 s; the direct case's peak resident
 #: memory 670 MB without, 930 MB with 256 MiB held: 128 MiB keeps it well below 1 GB.
 HOLD_BYTES = 128 * 2 ** 20
+
+#: Least work [modes × steps] of a kernel call worth numba's threads (below it, one thread:
+#: a parallel launch costs ~10-50 µs).
+PARALLEL_WORK = 2 ** 15
+
+#: Least work [multiply-adds] of a dense product split between threads, and the alignment
+#: [columns] of the pieces.
+SPLIT_WORK = 2 ** 21
+SPLIT_ALIGN = 64
+
+_pool: dict = {}
+_pool_lock = threading.Lock()
+os.register_at_fork(after_in_child=_pool.clear)     # a child has none of the pools' threads
+
+
+def dense_product(X, AT, out, threads: int) -> None:
+    """``out = X @ AT``, on ``threads`` threads: the larger side of ``out`` split into pieces,
+    one BLAS call (one BLAS thread) each, the calling thread taking the first.
+
+    Python threads that wait without spinning, not BLAS's own (OpenBLAS's workers spin
+    after each call: under load, next to numba's threads, the 80 km/h complete-modal
+    transient took 5.5-7.7 s against 1.4-1.8 s on one thread, 15 Dec 2026). Each element's
+    sum is one BLAS kernel's, but OpenBLAS blocks a product by its shape: the pieces'
+    round-off can differ from the whole's (~1e-16 of the product's size; on the paper case
+    the pieces, split at multiples of :data:`SPLIT_ALIGN`, gave the same bits).
+    """
+    work = out.size * X.shape[1]
+    if threads < 2 or work < SPLIT_WORK:
+        np.matmul(X, AT, out=out)
+        return
+    rows = out.shape[0] >= out.shape[1]
+    bounds = thread_blocks(out.shape[0 if rows else 1], threads, SPLIT_ALIGN)
+    pieces = [(X[a:b], AT, out[a:b]) if rows else (X, AT[:, a:b], out[:, a:b])
+              for a, b in itertools.pairwise(bounds)]
+    with _pool_lock:
+        pool = _pool.get(threads)
+        if pool is None:
+            from concurrent.futures import ThreadPoolExecutor
+
+            pool = _pool[threads] = ThreadPoolExecutor(threads - 1, "bridgedyn-product")
+    done = [pool.submit(np.matmul, x, a, out=o) for x, a, o in pieces[1:]]
+    np.matmul(*pieces[0][:2], out=pieces[0][2])
+    for f in done:
+        f.result()
 
 
 class OutputMaps:
@@ -105,6 +159,9 @@ class RecordedTransient:
         self._held: dict = {}            # chunks computed once, for the later passes
         self._held_bytes = 0
         self._buffers = None
+        # numba's threads of the calling thread (bridgedyn.run.run_scenario sets them): the
+        # kernels' and the dense products' (bridgedyn.threads).
+        self.threads = kernel_threads()
         b, a, _ = ms._lag
         self.E, self.b0, self.b1 = -float(a[1]), float(b[0]), float(b[1])
         self._lag()
@@ -174,7 +231,6 @@ class RecordedTransient:
             if self._buffers is None:
                 self._buffers = (np.empty((rows_max, m)), np.empty((rows_max, m)))
             Qbuf, Abuf = self._buffers
-        no_p = np.zeros((0, m))
         for i, (t_start, t_stop, t_end) in enumerate(plan):
             if first:
                 # The recurrence's state, the rows carried over and q before the chunk:
@@ -205,8 +261,7 @@ class RecordedTransient:
                 if not second:
                     A[:k] = carry_a
             if n_rows > k:
-                modal_recurrence(coef, no_p, self.phi, self.indptr, self.indices, self.data,
-                                 state, t_start + k, Q[k:], no_p, A[k:])
+                self._recurrence(coef, state, t_start + k, Q[k:], A[k:])
             carry_q = Q[t_stop - t_start:].copy()
             carry_a = None if second else A[t_stop - t_start:].copy()
             rows = t_stop - t_start + 1
@@ -215,8 +270,11 @@ class RecordedTransient:
                 before = Q[rows - 2].copy()
             elif second:
                 R = np.empty((rows, m)) if self.keep or held else Abuf[:rows]
-                second_difference(Q, Q[0] if before is None else before, t_start, rows, n_t,
-                                  h2, R)
+                args = (Q, Q[0] if before is None else before, t_start, rows, n_t, h2, R)
+                if self._parallel(rows):
+                    second_difference_parallel(*args, self.threads)
+                else:
+                    second_difference(*args)
                 before = Q[rows - 2].copy()
             else:
                 R = A[:rows]
@@ -228,8 +286,28 @@ class RecordedTransient:
                 self._held_bytes += 2 * Q.nbytes
             yield item
 
+    def _parallel(self, steps: int) -> bool:
+        """Whether a kernel call over ``steps`` steps of every mode takes numba's threads."""
+        return self.threads > 1 and steps * self.m >= PARALLEL_WORK
+
+    def _recurrence(self, coef, state, t0, Q, A) -> None:
+        """The recurrence over Q's steps from t0 (the load from F; q' not kept)."""
+        none = np.zeros((0, self.m))
+        args = (coef, none, self.phi, self.indptr, self.indices, self.data, state, t0, Q, none,
+                A)
+        if self._parallel(Q.shape[0]):
+            modal_recurrence_parallel(*args, self.threads)
+        else:
+            modal_recurrence(*args)
+
     # ---------------------------------------------------------------- run
     def run(self) -> Recorded:
+        """The record of the run: its kernels and dense products on :attr:`threads` threads
+        (:func:`dense_product`), each BLAS call on one."""
+        with blas_threads(1):
+            return self._run()
+
+    def _run(self) -> Recorded:
         rec, n_t = self.rec, self.n_t
         maps = self.maps
         n_out = rec.fixed_D.shape[0]
@@ -247,7 +325,10 @@ class RecordedTransient:
         for t_start, Q, Qdd in self.chunks(rates=[self.rates is not None] * len(plan)):
             own = Q.shape[0] - (0 if t_start + Q.shape[0] >= n_t else 1)
             for out, args in zip(reads, read_args, strict=True):
-                readouts(Q[:own], t_start, self.phi_D, *args, out)
+                if self._parallel(own):
+                    readouts_parallel(Q[:own], t_start, self.phi_D, *args, out, self.threads)
+                else:
+                    readouts(Q[:own], t_start, self.phi_D, *args, out)
             if self.out is not None:
                 Yd = self.out.first_pass(t_start, Q, own)
                 history[:, t_start:t_start + own] = \
@@ -366,15 +447,19 @@ class _Search:
         bi0, bi1 = self._blocks_in(t_start, X.shape[0])
         last = bi1 == self.n_b
         e_rows = self.ends[bi0:bi1 + (1 if last else 0)] - t_start
-        self.E1[bi0:bi0 + e_rows.size] = X[e_rows] @ maps.A.T
+        threads = run.threads
+        dense_product(X[e_rows], maps.A.T, self.E1[bi0:bi0 + e_rows.size], threads)
         bounds = (self.ends[bi0:bi1 + 1] - t_start).astype(np.int64)
         res = np.empty((bi1 - bi0, X.shape[1]))
         env.chord_residuals(X, bounds, res, self.xmax)
-        self.D1[bi0:bi1] = res @ maps.absA.T
-        Yd = X[:own] @ self.A_dense.T              # time-major (own, n_dense)
+        dense_product(res, maps.absA.T, self.D1[bi0:bi1], threads)
+        Yd = np.empty((own, self.dense.size))      # time-major
+        dense_product(X[:own], self.A_dense.T, Yd, threads)
         if self.lag:
-            lag_level1(bi0, bi1, self.ends, run.live_ptr, run.live, run.z_ptr, run.Z, run.E,
-                       run.tail, maps.BT, maps.absBT, self.E1, self.D1)
+            # Blocks × loaded DOFs × outputs of work: on the threads when there is enough.
+            level1 = lag_level1_parallel if run._parallel(X.shape[0]) else lag_level1
+            level1(bi0, bi1, self.ends, run.live_ptr, run.live, run.z_ptr, run.Z, run.E,
+                   run.tail, maps.BT, maps.absBT, self.E1, self.D1)
             lag_outputs(self.BT_dense, run.indptr, run.spos, run.data, run.E, run.b0, run.b1,
                         self.lag_state, t_start, Yd)
         if Yd.shape[1]:
