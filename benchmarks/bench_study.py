@@ -18,6 +18,9 @@ Measured, for each number of workers:
   the end, and its slope over the second half: it must not grow with the runs (each run
   is reduced on its worker and written to its own file as it arrives). The cluster runs
   in its own process, so the memory is the driver's alone;
+- the CPU time per run of the driver, of the cluster's process (scheduler and nannies) and
+  of the worker processes over the steady window (psutil), against the run function's
+  own time: what Dask and the driver take of the cores;
 - ``--check N``: N stored runs against ``run_scenario`` of the same scenario made alone,
   each in a fresh Python process (as a worker prepares its bridge: the first eigensolve of
   a process; ARPACK's start vector depends on the eigensolves before it), relative
@@ -88,34 +91,53 @@ with local_cluster(int(sys.argv[1])) as cluster:
 
 @contextmanager
 def _cluster(n_workers: int):
-    """A local cluster in its own process, so that the driver's memory is the driver's alone."""
+    """A local cluster in its own process, so that the driver's memory is the driver's alone.
+
+    Yields the scheduler's address and the cluster's process (the scheduler and the
+    nannies; the worker processes are its children)."""
     proc = subprocess.Popen([sys.executable, "-c", _CLUSTER, str(n_workers)],
                             stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
     try:
-        yield proc.stdout.readline().strip()
+        yield proc.stdout.readline().strip(), psutil.Process(proc.pid)
     finally:
         proc.stdin.close()
         proc.wait(timeout=120)
 
 
-def _measure(plan, n_workers: int, run_function, out: str) -> dict:
+def _cpu_s(proc: psutil.Process) -> float:
+    t = proc.cpu_times()
+    return t.user + t.system
+
+
+def _cpu_by_role(cluster: psutil.Process) -> dict[str, float]:
+    """CPU time [s] so far of the driver (this process), the cluster's process (scheduler
+    and nannies) and its children (the worker processes)."""
+    return {"driver": _cpu_s(psutil.Process()), "scheduler": _cpu_s(cluster),
+            "workers": sum(_cpu_s(c) for c in cluster.children(recursive=True))}
+
+
+def _measure(plan, n_workers: int, run_function, out: str, runs_per_task: int | None) -> dict:
     from bridgedyn.study import run_study
     from bridgedyn.study.store import read_run, run_file
 
     driver = psutil.Process()
-    stamps, rss = [], []
+    stamps, rss, cpu = [], [], []
+    total = len(plan.runs)
+    warm = min(2 * n_workers, total - 3)   # records before the steady window
 
-    def progress(p) -> None:
-        stamps.append(time.perf_counter())
-        rss.append(driver.memory_info().rss / 2**20)
+    with _cluster(n_workers) as (address, cluster):
+        def progress(p) -> None:
+            stamps.append(time.perf_counter())
+            rss.append(driver.memory_info().rss / 2**20)
+            if p.done in (warm + 1, total):    # the steady window's ends
+                cpu.append(_cpu_by_role(cluster))
 
-    with _cluster(n_workers) as address:
         outcome = run_study(plan, out, scheduler=address, progress=progress,
-                            run_function=run_function)
+                            run_function=run_function, runs_per_task=runs_per_task)
     t_end = time.perf_counter()
     t = np.array(stamps[1:])            # the first call is the start, before any run
-    warm = min(2 * n_workers, len(t) - 2)
-    steady = (len(t) - 1 - warm) / (t[-1] - t[warm])
+    steady = (total - 1 - warm) / (t[-1] - t[warm])
+    cpu_per_run = {k: (cpu[-1][k] - cpu[0][k]) / (total - 1 - warm) for k in cpu[0]}
     mem = np.array(rss[1:])
     half = len(mem) // 2
     slope = np.polyfit(np.arange(half, len(mem)), mem[half:], 1)[0] * 100 if half > 2 else 0.0
@@ -127,7 +149,7 @@ def _measure(plan, n_workers: int, run_function, out: str) -> dict:
             "runs_per_s": steady, "rss_mb": mem, "rss_slope_mb_per_100": slope,
             "worker_s_median": float(np.median(np.sort(elapsed)[:-n_workers])),
             "worker_s_first": float(np.max(elapsed)), "first_s": first,
-            "consolidate_s": consolidate_s,
+            "consolidate_s": consolidate_s, "cpu_per_run_s": cpu_per_run,
             "extrapolated_1000_s": first + (1000 - warm) / steady + consolidate_s}
 
 
@@ -172,6 +194,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--steps", type=int, default=1500,
                     help="time steps of the synthetic run (its cost)")
     ap.add_argument("--workers", default="1,2", help="worker counts to compare")
+    ap.add_argument("--runs-per-task", type=int, default=None,
+                    help="runs per Dask task (default: chosen by run_study; 1: one per task)")
     ap.add_argument("--check", type=int, default=3,
                     help="stored runs compared with run_scenario alone (0: none)")
     args = ap.parse_args(argv)
@@ -186,11 +210,12 @@ def main(argv: list[str] | None = None) -> int:
     print(f"study: {len(plan.runs)} runs, base {plan.study.base}, "
           f"{'synthetic run' if args.synthetic else 'end-to-end run (iterative, modal)'}, "
           f"speeds {'U(20, 100)' if args.continuous_speed else '20..100 step 10'} km/h; "
+          f"runs per task {args.runs_per_task or 'chosen by run_study'}; "
           f"{os.cpu_count()} cores, load average {load:.1f} at the start")
     results = []
     for n in (int(w) for w in args.workers.split(",")):
         with tempfile.TemporaryDirectory() as out:
-            r = _measure(plan, n, run_function, out)
+            r = _measure(plan, n, run_function, out, args.runs_per_task)
             if args.check and not args.synthetic:
                 r["alone_rel"] = _check_alone(plan, out, args.check)
         results.append(r)
@@ -206,6 +231,11 @@ def main(argv: list[str] | None = None) -> int:
         print(f"    driver RSS after 10 % / 100 runs / all {len(mem)} runs: "
               f"{mem[len(mem) // 10]:.0f} / {at100} / {mem[-1]:.0f} MB; slope over the second "
               f"half {r['rss_slope_mb_per_100']:+.2f} MB per 100 runs")
+        cpu = {k: 1e3 * v for k, v in r["cpu_per_run_s"].items()}
+        print(f"    steady window, CPU per run [ms]: driver {cpu['driver']:.1f}, scheduler and "
+              f"nannies {cpu['scheduler']:.1f}, worker processes {cpu['workers']:.1f} "
+              f"(their run_function's wall time {1e3 * r['worker_s_median']:.1f}, median); "
+              f"cores busy {sum(cpu.values()) * r['runs_per_s'] / 1e3:.2f}")
         if "alone_rel" in r:
             print(f"    {args.check} runs against run_scenario alone (fresh process): largest "
                   f"relative difference {r['alone_rel']:.2e} (target 1e-12) -> "

@@ -143,3 +143,89 @@ def test_killed_worker_loses_no_run(tmp_path):
     if not outcome.complete:
         run_study(plan, out, run_function=toy_run, n_workers=1)
     _assert_complete_and_equal_to_alone(plan, out)
+
+
+def test_stop_in_the_middle_of_a_task_then_resume_runs_the_rest_once(cluster, tmp_path):
+    """Several runs per task (4): the study stops after 6 stored runs, so one task had
+    stored part of its runs; the resume (with other task boundaries, 5 runs a task) runs
+    only the runs not stored, each once, and every run equals the run made alone."""
+    plan = _plan(n_speeds=4, replicates=4)
+    n = len(plan.runs)
+
+    def stop_after_six(p):
+        if p.done >= 6:
+            raise _Stop
+
+    with pytest.raises(_Stop):
+        run_study(plan, tmp_path, scheduler=cluster.scheduler_address, progress=stop_after_six,
+                  run_function=toy_run, runs_per_task=4)
+    assert len(stored_indices(tmp_path)) == 6          # not a whole number of tasks
+    outcome = run_study(plan, tmp_path, scheduler=cluster.scheduler_address,
+                        run_function=toy_run, runs_per_task=5)
+    assert (outcome.resumed, outcome.ran, outcome.lost) == (6, n - 6, 0) and outcome.complete
+    _assert_complete_and_equal_to_alone(plan, tmp_path)
+
+
+def test_a_failing_run_loses_none_of_the_other_runs_of_its_task(cluster, tmp_path):
+    """Every run in one task; the runs above 70 km/h raise: each is stored as failed with
+    its reason, the others of the same task are stored as computed (equal to alone)."""
+    base = {**TOY_BASE, "analysis": {"speeds_kmh": [40.0], "fail_above_kmh": 70.0}}
+    plan = plan_study({"base": base, "seed": 2, "replicates": 2,
+                       "grid": {"analysis.speeds_kmh": [50, 80, 60, 90]}}, load=toy_load)
+    outcome = run_study(plan, tmp_path, scheduler=cluster.scheduler_address,
+                        run_function=toy_run, runs_per_task=len(plan.runs))
+    assert (outcome.ran, outcome.failed, outcome.lost) == (8, 4, 0)
+    for spec in plan.runs:
+        stored = read_run(run_file(tmp_path, spec.index))
+        if spec.speed_kmh > 70:
+            assert stored["status"] == "failed" and "toy failure above 70" in stored["reason"]
+        else:
+            assert stored["status"] == "ok"
+            alone = run_alone(plan, spec.index, toy_run)
+            for k in SPAN_VALUES:
+                np.testing.assert_allclose(stored[k], alone[k], rtol=1e-12)
+
+
+def test_runs_per_task_chosen_from_the_runs_duration(cluster, tmp_path):
+    """Default: one run a task until records arrive, then up to TASK_TARGET_S of runs a
+    task, shared into at least TAIL_TASKS_PER_THREAD tasks per thread at the end (the
+    toy run takes milliseconds, so the tail rule decides); every run submitted once."""
+    from bridgedyn.study.execute import IN_FLIGHT_PER_THREAD
+
+    plan = _plan(n_speeds=8, replicates=5)
+    sizes = []
+    with distributed.Client(cluster) as client:
+        submit = client.submit
+
+        def spy(fn, payloads, *args, **kwargs):
+            sizes.append(len(payloads))
+            return submit(fn, payloads, *args, **kwargs)
+
+        client.submit = spy
+        outcome = run_study(plan, tmp_path, scheduler=client, run_function=toy_run)
+    assert outcome.complete and sum(sizes) == len(plan.runs) == 40
+    first = 2 * IN_FLIGHT_PER_THREAD                   # the tasks submitted before any record
+    assert sizes[:first] == [1] * first
+    assert max(sizes) > 1 and len(sizes) < len(plan.runs)
+    assert sizes[-1] == 1                              # the last tasks are short
+    _assert_complete_and_equal_to_alone(plan, tmp_path)
+
+
+def test_choose_runs_per_task():
+    """Hand-checked values of the rule (TASK_TARGET_S = 1 s, TAIL_TASKS_PER_THREAD = 2)."""
+    from bridgedyn.study.execute import choose_runs_per_task
+
+    assert choose_runs_per_task(None, 1000, 2) == 1        # no record yet
+    assert choose_runs_per_task(0.25, 1000, 2) == 4        # 1 s / 0.25 s
+    assert choose_runs_per_task(3.0, 1000, 2) == 1         # a run longer than the target
+    assert choose_runs_per_task(0.25, 12, 2) == 3          # 12 runs into 2 x 2 tasks
+    assert choose_runs_per_task(0.25, 3, 2) == 1
+    assert choose_runs_per_task(0.0, 10_000, 1) == 1000    # a bad sample takes 0 s
+
+
+def test_runs_per_task_must_be_a_positive_integer(tmp_path):
+    from bridgedyn.errors import InputError
+
+    with pytest.raises(InputError, match="runs_per_task"):
+        run_study(_plan(n_speeds=1, replicates=1), tmp_path, run_function=toy_run,
+                  runs_per_task=0)

@@ -1,12 +1,13 @@
 """Run a study on Dask: independent tasks, reduced on the worker, stored as they arrive.
 
-Each run is one Dask task. The worker computes the run and reduces it to a
-small record (per-span maxima, DAFs, convergence, optional decimated
-histories), so the client holds only records in flight and its memory does not
-grow with the number of runs. The client writes each record to its own file
-as it arrives (:mod:`bridgedyn.study.store`) and keeps a bounded number of
-tasks in flight. Starting the same study again on the same folder runs only
-the runs not yet stored.
+Each Dask task runs a few runs (:func:`choose_runs_per_task`: enough that a task lasts about
+:data:`TASK_TARGET_S`, so that the scheduler's and the client's cost per task is a small
+part of it). The worker computes each run and reduces it to a small record (per-span
+maxima, DAFs, convergence, optional decimated histories), so the client holds only
+records in flight and its memory does not grow with the number of runs. The client
+writes each record to its own file as it arrives (:mod:`bridgedyn.study.store`) and
+keeps a bounded number of tasks in flight. Starting the same study again on the same
+folder runs only the runs not yet stored.
 
 A run function has the signature ``run_function(scenario_dict, speed_kmh,
 seed) -> dict`` (and accepts ``history_points=N`` when the study keeps
@@ -17,7 +18,7 @@ histories). The dict it returns holds, per span, ``span_max_displacement``
 ``history_time`` [s], ``history_stations`` [m], ``history_displacement`` [m]
 and ``history_moment`` [kN·m] of shape (n_stations, n_points). An exception
 raised by the run function makes the run *failed*, recorded with its reason;
-it does not stop the study.
+it does not stop the study, nor lose the other runs of its task.
 """
 
 from __future__ import annotations
@@ -201,6 +202,13 @@ def _run_task(payload: dict[str, Any], run_function: RunFunction) -> dict[str, A
     return rec
 
 
+def _run_tasks(payloads: list[dict[str, Any]], run_function: RunFunction
+               ) -> list[dict[str, Any]]:
+    """The worker's side of one task: its runs in turn, one record each (a run that fails
+    is recorded as failed by :func:`_run_task`; the others of the task are unaffected)."""
+    return [_run_task(payload, run_function) for payload in payloads]
+
+
 def _payload(plan: StudyPlan, spec: RunSpec) -> dict[str, Any]:
     return {"index": spec.index, "speed_kmh": spec.speed_kmh, "seed": spec.seed,
             "replicate": spec.replicate, "values": dict(spec.values),
@@ -293,7 +301,8 @@ def run_study(study: Any, out_dir: str | Path, *, scheduler: Any = None,
               scheduler_file: str | Path | None = None, n_workers: int | None = None,
               progress: Callable[[StudyProgress], None] | None = None,
               run_function: RunFunction | None = None,
-              max_in_flight: int | None = None) -> StudyOutcome:
+              max_in_flight: int | None = None,
+              runs_per_task: int | None = None) -> StudyOutcome:
     """Run (or resume) a study on Dask, storing every run as it arrives.
 
     Parameters
@@ -324,6 +333,12 @@ def run_study(study: Any, out_dir: str | Path, *, scheduler: Any = None,
     max_in_flight : int, optional
         Tasks submitted but not yet stored; default :data:`IN_FLIGHT_PER_THREAD` times
         the worker threads (asked again as workers join or leave), at least that many.
+    runs_per_task : int, optional
+        Runs computed by one Dask task (>= 1; the last task may have fewer). Default:
+        chosen as the study runs (:func:`choose_runs_per_task`): one run per task until the
+        first records say how long a run takes, then enough runs that a task lasts
+        about :data:`TASK_TARGET_S`, fewer towards the end so that every worker has
+        work until the last runs. The records are the same whatever the choice.
 
     Returns
     -------
@@ -332,6 +347,11 @@ def run_study(study: Any, out_dir: str | Path, *, scheduler: Any = None,
         (:func:`bridgedyn.study.store.consolidate`).
     """
     check_cluster_choice(scheduler, scheduler_file, n_workers)
+    if runs_per_task is not None and (isinstance(runs_per_task, bool)
+                                      or not isinstance(runs_per_task, int)
+                                      or runs_per_task < 1):
+        raise InputError("runs_per_task", runs_per_task, "an integer >= 1, or None (chosen "
+                         "from the runs' duration)")
     t0 = time.perf_counter()
     plan = study if isinstance(study, StudyPlan) else plan_study(study)
     out = open_store(out_dir, plan)
@@ -348,7 +368,8 @@ def run_study(study: Any, out_dir: str | Path, *, scheduler: Any = None,
     report()
     if todo:
         with _dask_client(scheduler, scheduler_file, n_workers) as client:
-            _drive(client, plan, todo, out, run_function or run_one, max_in_flight, counts, report)
+            _drive(client, plan, todo, out, run_function or run_one, max_in_flight,
+                   runs_per_task, counts, report)
     consolidate(out)
     return StudyOutcome(out, len(plan.runs), len(have), counts["ran"], counts["failed"],
                         counts["not_converged"], counts["lost"], time.perf_counter() - t0)
@@ -360,56 +381,105 @@ IN_FLIGHT_PER_THREAD = 4
 #: How often [s] the client asks the scheduler how many worker threads there are (a
 #: cluster on a job queue grows and shrinks while the study runs).
 _THREADS_EVERY_S = 2.0
+#: Duration [s] of a task that :func:`choose_runs_per_task` aims at: the client, the scheduler
+#: and the worker spend a few milliseconds of CPU on each task (submit, schedule, send the
+#: payload and the records back; measured: benchmarks/bench_study.py), under 1 % of this.
+#: Longer tasks would gain little and lose more when a worker dies (its task is run again).
+TASK_TARGET_S = 1.0
+#: Tasks per worker thread that the runs not yet submitted are at least cut into
+#: (guided self-scheduling): the last tasks are short, so no worker idles at the end
+#: while another finishes a long task.
+TAIL_TASKS_PER_THREAD = 2
+#: Records whose run durations :func:`_drive` keeps for :func:`choose_runs_per_task`.
+_DURATIONS_KEPT = 64
+
+
+def choose_runs_per_task(run_s: float | None, left: int, threads: int) -> int:
+    """Runs for the next task of a study.
+
+    Parameters
+    ----------
+    run_s : float or None
+        Typical duration of one run on a worker [s] (the median of the records received;
+        None before any: then 1, as a worker's first run also prepares its bridge).
+    left : int
+        Runs not yet submitted.
+    threads : int
+        Worker threads of the cluster.
+
+    Returns
+    -------
+    int
+        ``TASK_TARGET_S / run_s`` runs (at least 1), at most ``left`` shared into
+        :data:`TAIL_TASKS_PER_THREAD` tasks per thread.
+    """
+    if run_s is None:
+        return 1
+    by_time = int(TASK_TARGET_S / max(run_s, 1e-3))
+    by_tail = left // (TAIL_TASKS_PER_THREAD * max(threads, 1))
+    return max(1, min(by_time, by_tail))
 
 
 def _drive(client: Any, plan: StudyPlan, todo: list[RunSpec], out: Path,
-           run_function: RunFunction, max_in_flight: int | None, counts: dict[str, int],
-           report: Callable[[], None]) -> None:
+           run_function: RunFunction, max_in_flight: int | None, fixed_runs: int | None,
+           counts: dict[str, int], report: Callable[[], None]) -> None:
+    from collections import deque
+    from uuid import uuid4
+
     from distributed import as_completed
 
     lost_errors = _infrastructure_errors()
-    pending = iter(todo)
+    pending = deque(todo)
     running = as_completed()
-    in_flight: set[Any] = set()
-    asked = {"limit": 0, "at": -np.inf}
+    in_flight: dict[Any, int] = {}          # task -> its number of runs
+    asked = {"threads": 1, "at": -np.inf}
+    durations: deque[float] = deque(maxlen=_DURATIONS_KEPT)
+    # Keys unique to this session: a task of an earlier session (another set of runs under
+    # the same first index) can never be taken for one of this session.
+    session = uuid4().hex[:8]
+
+    def threads() -> int:
+        if time.monotonic() - asked["at"] > _THREADS_EVERY_S:
+            asked.update(threads=sum(client.nthreads().values()), at=time.monotonic())
+        return asked["threads"]
 
     def limit() -> int:
         if max_in_flight is not None:
             return max_in_flight
-        if time.monotonic() - asked["at"] > _THREADS_EVERY_S:
-            threads = sum(client.nthreads().values())
-            asked.update(limit=max(IN_FLIGHT_PER_THREAD, IN_FLIGHT_PER_THREAD * threads),
-                         at=time.monotonic())
-        return asked["limit"]
+        return max(IN_FLIGHT_PER_THREAD, IN_FLIGHT_PER_THREAD * threads())
 
     def submit() -> None:
-        while len(in_flight) < limit():
-            spec = next(pending, None)
-            if spec is None:
-                return
-            fut = client.submit(_run_task, _payload(plan, spec), run_function,
-                                key=f"bridgedyn-run-{plan.digest[:16]}-{spec.index:06d}")
-            in_flight.add(fut)
+        while pending and len(in_flight) < limit():
+            n = fixed_runs or choose_runs_per_task(
+                float(np.median(durations)) if durations else None, len(pending), threads())
+            specs = [pending.popleft() for _ in range(min(n, len(pending)))]
+            fut = client.submit(_run_tasks, [_payload(plan, spec) for spec in specs],
+                                run_function, key=f"bridgedyn-runs-{plan.digest[:16]}-"
+                                f"{session}-{specs[0].index:06d}-{len(specs)}")
+            in_flight[fut] = len(specs)
             running.add(fut)
 
     submit()
     try:
         for fut in running:
-            in_flight.discard(fut)
+            n = in_flight.pop(fut)
             try:
-                rec = fut.result()
+                records = fut.result()
             except lost_errors:
-                counts["lost"] += 1
-                rec = None
+                counts["lost"] += n
+                records = []
             fut.release()
-            if rec is not None:
+            for rec in records:
                 write_run(out, rec)
                 counts["ran"] += 1
                 if rec["status"] == "failed":
                     counts["failed"] += 1
                 elif rec["status"] in ("not-converged", "warned"):
                     counts["not_converged"] += 1
-            report()
+                durations.append(rec["elapsed_s"])
+                report()
+            if not records:
+                report()
             submit()
     finally:
         if in_flight:
