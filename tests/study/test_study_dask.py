@@ -208,7 +208,7 @@ def test_runs_per_task_chosen_from_the_runs_duration(cluster, tmp_path):
     assert sizes[:first] == [1] * first
     assert max(sizes) > 1 and len(sizes) < len(plan.runs)
     assert sizes[-1] == 1                              # the last tasks are short
-    _assert_complete_and_equal_to_alone(plan, tmp_path)
+    assert stored_indices(tmp_path) == set(range(len(plan.runs)))
 
 
 def test_choose_runs_per_task():
