@@ -19,8 +19,10 @@ Measured, for each number of workers:
   is reduced on its worker and written to its own file as it arrives). The cluster runs
   in its own process, so the memory is the driver's alone;
 - the CPU time per run of the driver, of the cluster's process (scheduler and nannies) and
-  of the worker processes over the steady window (psutil), against the run function's
-  own time: what Dask and the driver take of the cores;
+  of the worker processes over the steady window (psutil), against the CPU time of the
+  run's own thread (``time.thread_time`` around the run function): the share of the
+  study's CPU that is the runs, the rest being Dask and the driver. CPU times, unlike the
+  throughput, hardly depend on what else the machine runs;
 - ``--check N``: N stored runs against ``run_scenario`` of the same scenario made alone,
   each in a fresh Python process (as a worker prepares its bridge: the first eigensolve of
   a process; ARPACK's start vector depends on the eigensolves before it), relative
@@ -68,6 +70,26 @@ def synthetic_run(scenario_dict: dict, speed_kmh: float, seed: int, *, n_t: int 
     return {"span_max_displacement": spans, "span_max_positive_moment": 1e3 * spans,
             "daf_displacement": spans / spans.mean(), "daf_moment": spans / spans.mean(),
             "converged": True, "n_iterations": 1, "deviation_percent": None, "warnings": []}
+
+
+def timed_run(run_function, *args, **kwargs) -> dict:
+    """``run_function`` that also notes, on its worker, when it ended [s, epoch] and the CPU
+    time of its own thread [s] (``time.thread_time``: the run's computation alone, whatever
+    else the machine runs), for :func:`_run_cpu_s`."""
+    from distributed import get_worker
+
+    t0 = time.thread_time()
+    try:
+        return run_function(*args, **kwargs)
+    finally:
+        worker = get_worker()
+        if not hasattr(worker, "bench_run_cpu"):
+            worker.bench_run_cpu = []
+        worker.bench_run_cpu.append((time.time(), time.thread_time() - t0))
+
+
+def _run_cpu_s(dask_worker) -> list:
+    return getattr(dask_worker, "bench_run_cpu", [])
 
 
 def _study(base: str, runs: int, continuous: bool) -> dict:
@@ -130,14 +152,21 @@ def _measure(plan, n_workers: int, run_function, out: str, runs_per_task: int | 
             stamps.append(time.perf_counter())
             rss.append(driver.memory_info().rss / 2**20)
             if p.done in (warm + 1, total):    # the steady window's ends
-                cpu.append(_cpu_by_role(cluster))
+                cpu.append({**_cpu_by_role(cluster), "at": time.time()})
 
         outcome = run_study(plan, out, scheduler=address, progress=progress,
-                            run_function=run_function, runs_per_task=runs_per_task)
+                            run_function=partial(timed_run, run_function),
+                            runs_per_task=runs_per_task)
+        from distributed import Client
+
+        with Client(address) as client:
+            ends = [e for v in client.run(_run_cpu_s).values() for e in v]
     t_end = time.perf_counter()
+    in_window = [c for at, c in ends if cpu[0]["at"] < at <= cpu[-1]["at"]]
     t = np.array(stamps[1:])            # the first call is the start, before any run
     steady = (total - 1 - warm) / (t[-1] - t[warm])
-    cpu_per_run = {k: (cpu[-1][k] - cpu[0][k]) / (total - 1 - warm) for k in cpu[0]}
+    cpu_per_run = {k: (cpu[-1][k] - cpu[0][k]) / (total - 1 - warm)
+                   for k in ("driver", "scheduler", "workers")}
     mem = np.array(rss[1:])
     half = len(mem) // 2
     slope = np.polyfit(np.arange(half, len(mem)), mem[half:], 1)[0] * 100 if half > 2 else 0.0
@@ -150,6 +179,7 @@ def _measure(plan, n_workers: int, run_function, out: str, runs_per_task: int | 
             "worker_s_median": float(np.median(np.sort(elapsed)[:-n_workers])),
             "worker_s_first": float(np.max(elapsed)), "first_s": first,
             "consolidate_s": consolidate_s, "cpu_per_run_s": cpu_per_run,
+            "run_thread_cpu_s": float(np.mean(in_window)) if in_window else np.nan,
             "extrapolated_1000_s": first + (1000 - warm) / steady + consolidate_s}
 
 
@@ -232,10 +262,11 @@ def main(argv: list[str] | None = None) -> int:
               f"{mem[len(mem) // 10]:.0f} / {at100} / {mem[-1]:.0f} MB; slope over the second "
               f"half {r['rss_slope_mb_per_100']:+.2f} MB per 100 runs")
         cpu = {k: 1e3 * v for k, v in r["cpu_per_run_s"].items()}
+        run_cpu = 1e3 * r["run_thread_cpu_s"]
         print(f"    steady window, CPU per run [ms]: driver {cpu['driver']:.1f}, scheduler and "
-              f"nannies {cpu['scheduler']:.1f}, worker processes {cpu['workers']:.1f} "
-              f"(their run_function's wall time {1e3 * r['worker_s_median']:.1f}, median); "
-              f"cores busy {sum(cpu.values()) * r['runs_per_s'] / 1e3:.2f}")
+              f"nannies {cpu['scheduler']:.1f}, worker processes {cpu['workers']:.1f}, of which "
+              f"the run's own thread {run_cpu:.1f}: the runs are "
+              f"{100 * run_cpu / sum(cpu.values()):.1f} % of the study's CPU")
         if "alone_rel" in r:
             print(f"    {args.check} runs against run_scenario alone (fresh process): largest "
                   f"relative difference {r['alone_rel']:.2e} (target 1e-12) -> "
