@@ -19,8 +19,9 @@ the result is the discrete extreme itself (ties: the first step), as a full eval
 gives, to the round-off of the dot products (the bound is widened by
 :data:`TOLERANCE` times the output's scale to cover it).
 
-On several threads (``numba.get_num_threads()`` of the caller; one thread runs the serial
-kernels) :func:`refine_chunk` shares a chunk's (row, sense) pairs out by row, contiguous
+On several threads (:func:`bridgedyn.threads.kernel_threads` of the caller: numba's count,
+1 in a process forked after numba's threads started; one thread runs the serial kernels)
+:func:`refine_chunk` shares a chunk's (row, sense) pairs out by row, contiguous
 runs of rows of about equal pair counts (:func:`row_split`), and each thread walks the
 chunk's blocks in time order for its rows only: a pair meets the same blocks, thresholds
 and best values as on one thread, so every envelope, step and companion is the same to the
@@ -41,6 +42,7 @@ import numba as nb
 import numpy as np
 
 from bridgedyn.solvers.modal_kernels import FAST
+from bridgedyn.threads import kernel_threads
 
 #: Most sub-blocks of one block (the size of :func:`refine_block`'s child buffers): each
 #: level's block length over the next one's.
@@ -71,10 +73,10 @@ def chord_residuals(X, bounds, out, xmax):
 
     X (rows, nc) is a chunk of states, bounds (n_b + 1,) the blocks' first steps and the
     last one (rows of X), out (n_b, nc) and xmax (nc,) in X's units. Runs on the threads
-    numba may use (``numba.get_num_threads()``): with more than one, the blocks are shared
-    out and each thread's largest values merged after (a maximum is exact: the same bits
-    as one thread)."""
-    threads = nb.get_num_threads()
+    numba may use (:func:`~bridgedyn.threads.kernel_threads`): with more than one, the
+    blocks are shared out and each thread's largest values merged after (a maximum is
+    exact: the same bits as one thread)."""
+    threads = kernel_threads()
     if threads > 1 and bounds.size > 2 and X.size >= PARALLEL_MIN_ELEMENTS:
         _chord_residuals_parallel(X, bounds, out, xmax, threads)
     else:
@@ -385,12 +387,12 @@ def refine_chunk(X, t_start, ends, b_first, b_stop, pair_ptr, pairs, levels, A, 
     live loads' lag (Z from ``z_ptr[b]``, (n + 1, n_live)) and the decay E^τ of the others
     (their output vector ``tail[b]``).
 
-    Runs on the threads numba may use (``numba.get_num_threads()``). With more than one,
-    the rows are shared out (contiguous runs of rows of about equal pair counts), each
+    Runs on the threads numba may use (:func:`~bridgedyn.threads.kernel_threads`). With more
+    than one, the rows are shared out (contiguous runs of rows of about equal pair counts), each
     thread walking the blocks in time order for its rows only: each (row, sense) meets the
     same blocks, thresholds and best values as on one thread, so the result is the same to
     the last bit."""
-    threads = nb.get_num_threads()
+    threads = kernel_threads()
     n_pairs = pair_ptr[b_stop] - pair_ptr[b_first]
     if threads > 1 and n_pairs > 1 and n_pairs * X.shape[1] >= PARALLEL_MIN_PAIR_COLUMNS:
         _refine_chunk_parallel(X, t_start, ends, b_first, b_stop, pair_ptr, pairs, levels, A,
