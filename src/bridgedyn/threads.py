@@ -45,9 +45,19 @@ os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 
 
 def limit_blas_threads() -> None:
-    """Default every BLAS thread count to 1 unless the user set it (call before NumPy loads)."""
+    """Default every BLAS thread count to 1 unless the user set it.
+
+    The variables reach the BLAS of NumPy only if it is not loaded yet (and every process
+    started later); where NumPy is loaded already (``import bridgedyn`` loads it, so the
+    command line's own import comes too late for the variables) its BLAS is set to one
+    thread at run time (threadpoolctl), unless the user set a thread count."""
+    chosen = any(key in os.environ for key in SINGLE_THREAD_ENV)
     for key, value in SINGLE_THREAD_ENV.items():
         os.environ.setdefault(key, value)
+    if not chosen and "numpy" in sys.modules:
+        from threadpoolctl import threadpool_limits
+
+        threadpool_limits(1, user_api="blas")
 
 
 def max_threads() -> int:

@@ -29,6 +29,7 @@ from bridgedyn.solvers import modal_kernels as mk
 from bridgedyn.solvers import modal_transient
 from bridgedyn.solvers.modal import modal
 from bridgedyn.solvers.modal_superposition import ModalSuperposition
+from bridgedyn.threads import SINGLE_THREAD_ENV
 
 TWO = 2
 needs_two = pytest.mark.skipif(th.max_threads() < TWO, reason="numba has fewer than 2 threads")
@@ -355,3 +356,24 @@ def test_cli_bad_environment_variable_is_one_error_line(monkeypatch, tmp_path, c
     err = capsys.readouterr().err
     assert status == 2
     assert err.startswith(f"error: {th.THREADS_ENV} = 'many'") and err.count("\n") == 1
+
+
+def test_the_command_line_runs_one_blas_thread_though_bridgedyn_loads_numpy_first():
+    """``import bridgedyn.cli`` loads NumPy (through ``bridgedyn``) before its
+    limit_blas_threads call: the thread variables then come too late for NumPy's BLAS, so
+    the call sets it to one thread at run time (OpenBLAS's default here: every CPU); a
+    user's own OPENBLAS_NUM_THREADS is kept."""
+    import subprocess
+    import sys
+
+    code = ("import bridgedyn.cli\nfrom threadpoolctl import threadpool_info\n"
+            "print(max(i['num_threads'] for i in threadpool_info() if i['user_api'] == 'blas'))")
+    env = {k: v for k, v in os.environ.items() if k not in SINGLE_THREAD_ENV}
+    one = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
+                         text=True, check=True)
+    assert one.stdout.strip() == "1"
+    if (os.cpu_count() or 1) > 1:
+        own = subprocess.run([sys.executable, "-c", code],
+                             env={**env, "OPENBLAS_NUM_THREADS": "2"}, capture_output=True,
+                             text=True, check=True)
+        assert own.stdout.strip() == "2"
