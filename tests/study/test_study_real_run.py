@@ -144,3 +144,22 @@ def test_local_workers_keep_glibc_allocator_thresholds(monkeypatch):
                                   ("MALLOC_TRIM_THRESHOLD_", "OPENBLAS_NUM_THREADS")})
     (worker_env,) = env.values()
     assert worker_env == {"MALLOC_TRIM_THRESHOLD_": None, "OPENBLAS_NUM_THREADS": "1"}
+
+
+def test_local_cluster_does_its_book_keeping_less_often():
+    """LOCAL_CLUSTER_CONFIG reaches the scheduler and the worker processes (through their
+    nanny): the event-loop check every 1 s instead of 20 ms, no statistical profiler."""
+    import dask
+    from distributed import Client
+
+    from bridgedyn.study.execute import local_cluster
+
+    with local_cluster(1) as cluster, Client(cluster) as client:
+        worker = client.run(lambda dask_worker: (
+            dask_worker._tick_interval,
+            dask.config.get("distributed.worker.profile.enabled"),
+            dask.config.get("distributed.worker.memory.monitor-interval")))
+        scheduler_tick = client.run_on_scheduler(lambda dask_scheduler:
+                                                 dask_scheduler._tick_interval)
+    assert list(worker.values()) == [(1.0, False, "1s")]
+    assert scheduler_tick == 1.0

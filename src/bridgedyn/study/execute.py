@@ -48,6 +48,21 @@ RunFunction = Callable[..., dict[str, Any]]
 #: the user sets in the environment is kept.
 WORKER_MALLOC_ENV: dict[str, str | None] = {"MALLOC_TRIM_THRESHOLD_": None}
 
+#: Dask settings of the local cluster: its servers' periodic book-keeping, which a study
+#: does not use, less often. Each setting is monitoring only: the event-loop blockage check
+#: (default every 20 ms in the scheduler, each nanny and each worker), the dashboard's
+#: statistical profiler (a thread sampling the worker's stack every 10 ms), the memory
+#: monitor (every 100 ms in a worker and its nanny; it still pauses, spills or restarts a
+#: worker, within 1 s) and the host monitor (every 500 ms). Measured on the paper's bridge,
+#: 2 workers (benchmarks/bench_study.py, load average 1-8 from other sessions): what is not
+#: the runs took 10-13 % of a core with the defaults, 4 % with these.
+LOCAL_CLUSTER_CONFIG: dict[str, Any] = {
+    "distributed.admin.tick.interval": "1s",
+    "distributed.worker.profile.enabled": False,
+    "distributed.worker.memory.monitor-interval": "1s",
+    "distributed.admin.system-monitor.interval": "2s",
+}
+
 #: What :func:`run_one` records of a run: the last iteration's span outputs and station
 #: histories only (its record is the same as with everything recorded, to round-off).
 STUDY_RECORDING = {"recorded_iterations": "last", "outputs": "spans"}
@@ -227,8 +242,10 @@ def local_cluster(n_workers: int | None = None) -> Iterator[Any]:
     """A local Dask cluster of single-threaded worker processes (one per core by default).
 
     BLAS is limited to one thread per worker (:data:`SINGLE_THREAD_ENV`, set
-    before each worker process starts), so that n workers use n cores, and the
-    workers keep glibc's own allocator thresholds (:data:`WORKER_MALLOC_ENV`).
+    before each worker process starts), so that n workers use n cores, the
+    workers keep glibc's own allocator thresholds (:data:`WORKER_MALLOC_ENV`), and
+    the scheduler, nannies and workers do their periodic book-keeping less often
+    (:data:`LOCAL_CLUSTER_CONFIG`).
     """
     import dask
     from distributed import LocalCluster
@@ -236,7 +253,9 @@ def local_cluster(n_workers: int | None = None) -> Iterator[Any]:
     n = n_workers or os.cpu_count() or 1
     environ = {**dask.config.get("distributed.nanny.pre-spawn-environ", {}), **SINGLE_THREAD_ENV,
                **WORKER_MALLOC_ENV}
-    with dask.config.set({"distributed.nanny.pre-spawn-environ": environ}), \
+    # A nanny hands the configuration it was built with to its worker process.
+    with dask.config.set({**LOCAL_CLUSTER_CONFIG,
+                          "distributed.nanny.pre-spawn-environ": environ}), \
             LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
                          dashboard_address=":0") as cluster:
         yield cluster
