@@ -60,18 +60,24 @@ def _assert_complete_and_equal_to_alone(plan, out):
             np.testing.assert_allclose(ds[k].sel(run=spec.index), alone[k], rtol=1e-12)
 
 
+def _stopped_after(n_stored, plan, out, cluster, **kwargs):
+    """Run the toy study and stop it (its progress callback raises) once ``n_stored`` runs
+    are stored; the indices stored."""
+    def stop(p):
+        if p.done >= n_stored:
+            raise _Stop
+
+    with pytest.raises(_Stop):
+        run_study(plan, out, scheduler=cluster.scheduler_address, progress=stop,
+                  run_function=toy_run, **kwargs)
+    return stored_indices(out)
+
+
 def test_stop_part_way_then_resume_runs_each_run_exactly_once(cluster, tmp_path):
     plan = _plan()
     n = len(plan.runs)
 
-    def stop_after_five(p):
-        if p.done >= 5:
-            raise _Stop
-
-    with pytest.raises(_Stop):
-        run_study(plan, tmp_path, scheduler=cluster.scheduler_address, progress=stop_after_five,
-                  run_function=toy_run)
-    first = stored_indices(tmp_path)
+    first = _stopped_after(5, plan, tmp_path, cluster)
     assert len(first) == 5
     assert not list((tmp_path / "runs").glob(".*"))  # no half-written file
     seen = []
@@ -152,14 +158,8 @@ def test_stop_in_the_middle_of_a_task_then_resume_runs_the_rest_once(cluster, tm
     plan = _plan(n_speeds=4, replicates=4)
     n = len(plan.runs)
 
-    def stop_after_six(p):
-        if p.done >= 6:
-            raise _Stop
-
-    with pytest.raises(_Stop):
-        run_study(plan, tmp_path, scheduler=cluster.scheduler_address, progress=stop_after_six,
-                  run_function=toy_run, runs_per_task=4)
-    assert len(stored_indices(tmp_path)) == 6          # not a whole number of tasks
+    # 6 is not a whole number of tasks: one task had stored part of its runs
+    assert len(_stopped_after(6, plan, tmp_path, cluster, runs_per_task=4)) == 6
     outcome = run_study(plan, tmp_path, scheduler=cluster.scheduler_address,
                         run_function=toy_run, runs_per_task=5)
     assert (outcome.resumed, outcome.ran, outcome.lost) == (6, n - 6, 0) and outcome.complete
