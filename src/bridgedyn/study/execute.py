@@ -53,9 +53,11 @@ WORKER_MALLOC_ENV: dict[str, str | None] = {"MALLOC_TRIM_THRESHOLD_": None}
 #: (default every 20 ms in the scheduler, each nanny and each worker), the dashboard's
 #: statistical profiler (a thread sampling the worker's stack every 10 ms), the memory
 #: monitor (every 100 ms in a worker and its nanny; it still pauses, spills or restarts a
-#: worker, within 1 s) and the host monitor (every 500 ms). Measured on the paper's bridge,
-#: 2 workers (benchmarks/bench_study.py, load average 1-8 from other sessions): what is not
-#: the runs took 10-13 % of a core with the defaults, 4 % with these.
+#: worker, within 1 s) and the host monitor (every 500 ms). Measured: an idle cluster of
+#: 2 workers used 9 % of a core with Dask's defaults, 1.3 % with these; a study of the
+#: paper's bridge on 2 workers (benchmarks/bench_study.py, CPU times, other sessions
+#: running) spent 84-94 % of its CPU in the runs with the defaults, 97.3-97.7 % with these
+#: (docs/studies.md, Benchmark).
 LOCAL_CLUSTER_CONFIG: dict[str, Any] = {
     "distributed.admin.tick.interval": "1s",
     "distributed.worker.profile.enabled": False,
