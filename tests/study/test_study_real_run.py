@@ -163,3 +163,37 @@ def test_local_cluster_does_its_book_keeping_less_often():
                                                  dask_scheduler._tick_interval)
     assert list(worker.values()) == [(1.0, False, "1s")]
     assert scheduler_tick == 1.0
+
+
+def test_a_study_run_takes_one_thread_whatever_bridgedyn_threads_says(monkeypatch):
+    """A study's parallelism is its workers': run_one runs run_scenario on STUDY_THREADS (1)
+    numba threads even where BRIDGEDYN_THREADS asks for 2 (what run_scenario itself would
+    take), and restores the caller's count after."""
+    import importlib
+
+    import numba
+
+    from bridgedyn.study import plan_study
+    from bridgedyn.study.execute import STUDY_THREADS, run_one
+
+    if numba.config.NUMBA_NUM_THREADS < 2:
+        pytest.skip("numba has one thread here")
+    # The module, not bridgedyn.run (the package's name for run_scenario).
+    run_module = importlib.import_module("bridgedyn.run")
+    seen = []
+    original = run_module._run_speeds
+
+    def spy(*args, **kwargs):
+        seen.append(numba.get_num_threads())
+        return original(*args, **kwargs)
+
+    monkeypatch.setenv("BRIDGEDYN_THREADS", "2")
+    monkeypatch.setattr(run_module, "_run_speeds", spy)
+    plan = plan_study({"base": "straight-beam", "seed": 3,
+                       "overrides": {"analysis.integrator": "modal"},
+                       "grid": {"analysis.speeds_kmh": [70]}})
+    spec = plan.runs[0]
+    before = numba.get_num_threads()
+    run_one(plan.scenario(spec), spec.speed_kmh, spec.seed)
+    assert seen == [STUDY_THREADS] == [1]
+    assert numba.get_num_threads() == before

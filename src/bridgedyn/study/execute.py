@@ -69,6 +69,10 @@ LOCAL_CLUSTER_CONFIG: dict[str, Any] = {
 #: histories only (its record is the same as with everything recorded, to round-off).
 STUDY_RECORDING = {"recorded_iterations": "last", "outputs": "spans"}
 
+#: Threads of one study run (:func:`bridgedyn.run.run_scenario`'s ``threads``): one per worker
+#: thread, whatever ``BRIDGEDYN_THREADS`` says for single runs.
+STUDY_THREADS = 1
+
 
 @dataclass(frozen=True)
 class StudyProgress:
@@ -180,7 +184,9 @@ def run_one(scenario_dict: dict[str, Any], speed_kmh: float, seed: int, *,
     # The record needs the last iteration's span maxima (and histories), not every
     # iteration's envelopes of every output: the same numbers, fewer recorded.
     scenario = scenario.with_analysis(**STUDY_RECORDING)
-    result = run_scenario(scenario, bridge=cached_bridge(scenario))
+    # One thread: a study's parallelism is its workers' (each a core); threads inside a run
+    # would compete with the other workers for the same cores.
+    result = run_scenario(scenario, bridge=cached_bridge(scenario), threads=STUDY_THREADS)
     run = result.runs[0]
     rec = _speed_run_values(run)
     if history_points > 0:
