@@ -22,6 +22,7 @@ from __future__ import annotations
 import os
 import sys
 import threading
+import warnings
 from collections.abc import Iterator
 from contextlib import contextmanager
 
@@ -51,7 +52,7 @@ def limit_blas_threads() -> None:
     started later); where NumPy is loaded already (``import bridgedyn`` loads it, so the
     command line's own import comes too late for the variables) its BLAS is set to one
     thread at run time (threadpoolctl), unless the user set a thread count."""
-    chosen = any(key in os.environ for key in SINGLE_THREAD_ENV)
+    chosen = any(key in os.environ for key in SINGLE_THREAD_ENV if key != "NUMEXPR_NUM_THREADS")
     for key, value in SINGLE_THREAD_ENV.items():
         os.environ.setdefault(key, value)
     if not chosen and "numpy" in sys.modules:
@@ -107,9 +108,11 @@ def _forked() -> None:
     _blas_lock = threading.Lock()
     me = threading.get_ident()
     _blas_state["asked"] = {k: v for k, v in _blas_state["asked"].items() if k == me}
-    # numba's record that it launched its threads (unknown: assume it did).
+    # numba's record that it launched its threads (unknown: assume it did), and on which
+    # layer: only GNU OpenMP's ("omp") is not fork-safe; tbb and workqueue are.
     parallel = sys.modules.get("numba.np.ufunc.parallel")
-    started = parallel is not None and bool(getattr(parallel, "_is_initialized", True))
+    started = parallel is not None and bool(getattr(parallel, "_is_initialized", True)) \
+        and getattr(parallel, "_threading_layer", "omp") in ("omp", None)
     _fork["after_threads"] = _fork["after_threads"] or started
 
 
@@ -131,7 +134,8 @@ def run_threads() -> int:
     """The threads a run's compiled kernels and dense products use: ``BRIDGEDYN_THREADS``
     if set (checked: :func:`check_threads`), else the CPUs this process may run on
     (``os.sched_getaffinity``), at most :func:`max_threads`; 1 in a process forked after
-    numba's threads started (:func:`forked_after_threads`), whatever the variable says.
+    numba's threads started (:func:`forked_after_threads`), with a RuntimeWarning where
+    the variable asks for more.
 
     Raises
     ------
@@ -141,6 +145,12 @@ def run_threads() -> int:
     text = os.environ.get(THREADS_ENV)
     n = None if text is None else _count(THREADS_ENV, text)
     if _fork["after_threads"]:
+        if n is not None and n > 1:
+            # The variable is the parent's too (inherited): said, not refused.
+            warnings.warn(f"{THREADS_ENV}={text} is not followed in a process forked after "
+                          "numba's threads started (GNU OpenMP is not fork-safe): one thread "
+                          "(start processes with 'spawn' to use more)", RuntimeWarning,
+                          stacklevel=2)
         return 1
     if n is not None:
         return n

@@ -12,6 +12,7 @@ The suite runs one thread per process (conftest.py); these tests ask for 2 expli
 
 import os
 import threading
+import warnings
 
 import numba
 import numpy as np
@@ -154,7 +155,10 @@ def test_a_process_forked_after_the_threads_started_runs_one_thread(system):
             try:
                 assert th.forked_after_threads() and th.kernel_threads() == 1
                 os.environ[th.THREADS_ENV] = str(TWO)      # the parent's setting: not here
-                assert th.run_threads() == 1
+                with warnings.catch_warnings(record=True) as said:
+                    warnings.simplefilter("always")
+                    assert th.run_threads() == 1
+                assert any("not followed" in str(w.message) for w in said)   # not silent
                 try:
                     th.check_threads("threads", TWO)
                 except InputError:

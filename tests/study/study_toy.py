@@ -11,6 +11,7 @@ engine tests need. Units: kN, m, s, t.
 from __future__ import annotations
 
 import os
+import signal
 import time
 from pathlib import Path
 from typing import Literal
@@ -32,6 +33,7 @@ class ToyAnalysis(Frozen):
     speeds_kmh: list[float] = Field(default_factory=lambda: [40.0, 60.0])
     lane_offset: float = 0.0
     fail_above_kmh: float | None = None
+    crash_at_kmh: float | None = None      # the worker process dies (SIGKILL) on this run
     gate_dir: str | None = None
 
 
@@ -66,6 +68,8 @@ def toy_run(scenario_dict: dict, speed_kmh: float, seed: int) -> dict:
     if sc.analysis.fail_above_kmh is not None and speed_kmh > sc.analysis.fail_above_kmh:
         msg = f"toy failure above {sc.analysis.fail_above_kmh} km/h"
         raise RuntimeError(msg)
+    if sc.analysis.crash_at_kmh is not None and speed_kmh == sc.analysis.crash_at_kmh:
+        os.kill(os.getpid(), signal.SIGKILL)
     if sc.analysis.gate_dir is not None:
         wait_at_gate(Path(sc.analysis.gate_dir), f"{os.getpid()}-{seed}-{speed_kmh:g}")
     rng = np.random.default_rng(seed)

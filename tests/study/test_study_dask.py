@@ -220,7 +220,8 @@ def test_choose_runs_per_task():
     assert choose_runs_per_task(3.0, 1000, 2) == 1         # a run longer than the target
     assert choose_runs_per_task(0.25, 12, 2) == 3          # 12 runs into 2 x 2 tasks
     assert choose_runs_per_task(0.25, 3, 2) == 1
-    assert choose_runs_per_task(0.0, 10_000, 1) == 1000    # a bad sample takes 0 s
+    assert choose_runs_per_task(0.0, 10_000, 1) == 1000    # the 1 ms floor (the driver
+    # measures only runs that did not fail: a bad sample or a quick failure is no measure)
 
 
 def test_runs_per_task_must_be_a_positive_integer(tmp_path):
@@ -229,3 +230,32 @@ def test_runs_per_task_must_be_a_positive_integer(tmp_path):
     with pytest.raises(InputError, match="runs_per_task"):
         run_study(_plan(n_speeds=1, replicates=1), tmp_path, run_function=toy_run,
                   runs_per_task=0)
+
+
+def test_a_run_that_kills_its_worker_loses_only_itself_not_its_task(tmp_path):
+    """One task of 6 runs, one of which kills its worker process (SIGKILL, as a crash or
+    the memory limit would). The task is lost (KilledWorker: no retry allowed here); its
+    runs are then submitted again one a task, so the 5 others are stored (equal to alone)
+    and only the killer is lost, left for the next resume. One task in flight: a task
+    waiting on the dying worker would be lost with it (Dask's allowed failures, which
+    would retry it, are 0 here)."""
+    import dask
+
+    base = {**TOY_BASE, "analysis": {"speeds_kmh": [40.0], "crash_at_kmh": 70.0}}
+    plan = plan_study({"base": base, "seed": 4, "replicates": 1,
+                       "grid": {"analysis.speeds_kmh": [40, 50, 60, 70, 80, 90]}},
+                      load=toy_load)
+    with dask.config.set({"distributed.scheduler.allowed-failures": 0}), \
+            distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
+                                     dashboard_address=":0") as c:
+        outcome = run_study(plan, tmp_path, scheduler=c.scheduler_address,
+                            run_function=toy_run, runs_per_task=len(plan.runs), max_in_flight=1)
+    assert (outcome.ran, outcome.failed, outcome.lost) == (5, 0, 1)
+    killer = [spec.index for spec in plan.runs if spec.speed_kmh == 70.0]
+    assert stored_indices(tmp_path) == set(range(len(plan.runs))) - set(killer)
+    for spec in plan.runs:
+        if spec.index not in killer:
+            alone = run_alone(plan, spec.index, toy_run)
+            stored = read_run(run_file(tmp_path, spec.index))
+            for k in SPAN_VALUES:
+                np.testing.assert_allclose(stored[k], alone[k], rtol=1e-12)

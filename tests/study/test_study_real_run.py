@@ -139,11 +139,15 @@ def test_local_workers_keep_glibc_allocator_thresholds(monkeypatch):
     # Another cluster of this process may have set it in os.environ (the nanny exports its
     # pre-spawn environment to its own process), which a new worker would inherit.
     monkeypatch.delenv("MALLOC_TRIM_THRESHOLD_", raising=False)
+    # A run function of the user's (run_scenario's default threads) takes one thread too.
+    monkeypatch.delenv("BRIDGEDYN_THREADS", raising=False)
     with local_cluster(1) as cluster, Client(cluster) as client:
         env = client.run(lambda: {k: os.environ.get(k) for k in
-                                  ("MALLOC_TRIM_THRESHOLD_", "OPENBLAS_NUM_THREADS")})
+                                  ("MALLOC_TRIM_THRESHOLD_", "OPENBLAS_NUM_THREADS",
+                                   "BRIDGEDYN_THREADS")})
     (worker_env,) = env.values()
-    assert worker_env == {"MALLOC_TRIM_THRESHOLD_": None, "OPENBLAS_NUM_THREADS": "1"}
+    assert worker_env == {"MALLOC_TRIM_THRESHOLD_": None, "OPENBLAS_NUM_THREADS": "1",
+                          "BRIDGEDYN_THREADS": "1"}
 
 
 def test_local_cluster_does_its_book_keeping_less_often():

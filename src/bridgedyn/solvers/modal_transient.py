@@ -86,7 +86,16 @@ SPLIT_ALIGN = 64
 
 _pool: dict = {}
 _pool_lock = threading.Lock()
-os.register_at_fork(after_in_child=_pool.clear)     # a child has none of the pools' threads
+
+
+def _forked() -> None:
+    """A child has none of the pools' threads, and its copy of the lock may be held."""
+    global _pool_lock
+    _pool.clear()
+    _pool_lock = threading.Lock()
+
+
+os.register_at_fork(after_in_child=_forked)
 
 
 def dense_product(X, AT, out, threads: int) -> None:
@@ -107,7 +116,10 @@ def dense_product(X, AT, out, threads: int) -> None:
     rows = out.shape[0] >= out.shape[1]
     bounds = thread_blocks(out.shape[0 if rows else 1], threads, SPLIT_ALIGN)
     pieces = [(X[a:b], AT, out[a:b]) if rows else (X, AT[:, a:b], out[:, a:b])
-              for a, b in itertools.pairwise(bounds)]
+              for a, b in itertools.pairwise(bounds) if b > a]
+    if len(pieces) < 2:
+        np.matmul(X, AT, out=out)
+        return
     with _pool_lock:
         pool = _pool.get(threads)
         if pool is None:
@@ -115,9 +127,11 @@ def dense_product(X, AT, out, threads: int) -> None:
 
             pool = _pool[threads] = ThreadPoolExecutor(threads - 1, "bridgedyn-product")
     done = [pool.submit(np.matmul, x, a, out=o) for x, a, o in pieces[1:]]
-    np.matmul(*pieces[0][:2], out=pieces[0][2])
-    for f in done:
-        f.result()
+    try:
+        np.matmul(*pieces[0][:2], out=pieces[0][2])
+    finally:            # no piece left writing into ``out`` after this returns or raises
+        for f in done:
+            f.result()
 
 
 class OutputMaps:

@@ -23,6 +23,7 @@ it does not stop the study, nor lose the other runs of its task.
 
 from __future__ import annotations
 
+import operator
 import os
 import time
 from collections.abc import Callable, Iterator
@@ -36,7 +37,7 @@ import numpy as np
 from bridgedyn.errors import InputError
 from bridgedyn.study.plan import RunSpec, StudyPlan, plan_study
 from bridgedyn.study.store import SPAN_VALUES, consolidate, open_store, stored_indices, write_run
-from bridgedyn.threads import SINGLE_THREAD_ENV
+from bridgedyn.threads import SINGLE_THREAD_ENV, THREADS_ENV
 
 RunFunction = Callable[..., dict[str, Any]]
 
@@ -251,9 +252,10 @@ def local_cluster(n_workers: int | None = None) -> Iterator[Any]:
 
     BLAS is limited to one thread per worker (:data:`SINGLE_THREAD_ENV`, set
     before each worker process starts), so that n workers use n cores, the
-    workers keep glibc's own allocator thresholds (:data:`WORKER_MALLOC_ENV`), and
-    the scheduler, nannies and workers do their periodic book-keeping less often
-    (:data:`LOCAL_CLUSTER_CONFIG`).
+    workers keep glibc's own allocator thresholds (:data:`WORKER_MALLOC_ENV`), a run in
+    a worker takes one thread (``BRIDGEDYN_THREADS=1`` unless the user set it: whatever the
+    run function) and the scheduler, nannies and workers do their periodic book-keeping
+    less often (:data:`LOCAL_CLUSTER_CONFIG`).
     """
     import dask
     from distributed import LocalCluster
@@ -261,6 +263,8 @@ def local_cluster(n_workers: int | None = None) -> Iterator[Any]:
     n = n_workers or os.cpu_count() or 1
     environ = {**dask.config.get("distributed.nanny.pre-spawn-environ", {}), **SINGLE_THREAD_ENV,
                **WORKER_MALLOC_ENV}
+    # A run's threads (any run_function's run_scenario): one per worker, unless the user chose.
+    environ.setdefault(THREADS_ENV, os.environ.get(THREADS_ENV, "1"))
     # A nanny hands the configuration it was built with to its worker process.
     with dask.config.set({**LOCAL_CLUSTER_CONFIG,
                           "distributed.nanny.pre-spawn-environ": environ}), \
@@ -374,11 +378,15 @@ def run_study(study: Any, out_dir: str | Path, *, scheduler: Any = None,
         (:func:`bridgedyn.study.store.consolidate`).
     """
     check_cluster_choice(scheduler, scheduler_file, n_workers)
-    if runs_per_task is not None and (isinstance(runs_per_task, bool)
-                                      or not isinstance(runs_per_task, int)
-                                      or runs_per_task < 1):
-        raise InputError("runs_per_task", runs_per_task, "an integer >= 1, or None (chosen "
-                         "from the runs' duration)")
+    if runs_per_task is not None:
+        try:
+            ok = not isinstance(runs_per_task, bool) and operator.index(runs_per_task) >= 1
+        except TypeError:
+            ok = False
+        if not ok:
+            raise InputError("runs_per_task", runs_per_task, "must be a whole number >= 1, or "
+                             "None (chosen from the runs' duration)")
+        runs_per_task = operator.index(runs_per_task)
     t0 = time.perf_counter()
     plan = study if isinstance(study, StudyPlan) else plan_study(study)
     out = open_store(out_dir, plan)
@@ -458,7 +466,8 @@ def _drive(client: Any, plan: StudyPlan, todo: list[RunSpec], out: Path,
     lost_errors = _infrastructure_errors()
     pending = deque(todo)
     running = as_completed()
-    in_flight: dict[Any, int] = {}          # task -> its number of runs
+    in_flight: dict[Any, list[RunSpec]] = {}     # task -> its runs
+    alone: set[int] = set()      # runs of a lost task: each runs again in a task of its own
     asked = {"threads": 1, "at": -np.inf}
     durations: deque[float] = deque(maxlen=_DURATIONS_KEPT)
     # Keys unique to this session: a task of an earlier session (another set of runs under
@@ -477,24 +486,35 @@ def _drive(client: Any, plan: StudyPlan, todo: list[RunSpec], out: Path,
 
     def submit() -> None:
         while pending and len(in_flight) < limit():
-            n = fixed_runs or choose_runs_per_task(
-                float(np.median(durations)) if durations else None, len(pending), threads())
-            specs = [pending.popleft() for _ in range(min(n, len(pending)))]
+            if pending[0].index in alone:
+                n = 1
+            else:
+                n = fixed_runs or choose_runs_per_task(
+                    float(np.median(durations)) if durations else None, len(pending), threads())
+            specs = []
+            while pending and len(specs) < n and (not specs or pending[0].index not in alone):
+                specs.append(pending.popleft())
             fut = client.submit(_run_tasks, [_payload(plan, spec) for spec in specs],
                                 run_function, key=f"bridgedyn-runs-{plan.digest[:16]}-"
                                 f"{session}-{specs[0].index:06d}-{len(specs)}")
-            in_flight[fut] = len(specs)
+            in_flight[fut] = specs
             running.add(fut)
 
     submit()
     try:
         for fut in running:
-            n = in_flight.pop(fut)
+            specs = in_flight.pop(fut)
             try:
                 records = fut.result()
             except lost_errors:
-                counts["lost"] += n
                 records = []
+                if len(specs) > 1:
+                    # The task's worker died (a crash, the memory limit): which run killed it
+                    # is unknown, so each runs again alone and only that one is lost.
+                    alone.update(spec.index for spec in specs)
+                    pending.extendleft(reversed(specs))
+                else:
+                    counts["lost"] += 1
             fut.release()
             for rec in records:
                 write_run(out, rec)
@@ -503,7 +523,8 @@ def _drive(client: Any, plan: StudyPlan, todo: list[RunSpec], out: Path,
                     counts["failed"] += 1
                 elif rec["status"] in ("not-converged", "warned"):
                     counts["not_converged"] += 1
-                durations.append(rec["elapsed_s"])
+                if rec["status"] != "failed":    # a bad sample or a quick failure: no measure
+                    durations.append(rec["elapsed_s"])
                 report()
             if not records:
                 report()
