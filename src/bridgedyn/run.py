@@ -280,9 +280,9 @@ def run_scenario(scenario: Scenario, *, speeds_kmh: list[float] | None = None,
     threads : int, optional
         Threads of the run's compiled kernels and, inside the modal transient, of its dense
         products (numba's threads for the calling thread, restored after; BLAS stays at one
-        thread elsewhere). Default :func:`bridgedyn.threads.run_threads`: ``BRIDGEDYN_THREADS``
-        or the CPUs this process may use. A process running several runs at once (a study's
-        worker) gives each 1.
+        thread elsewhere). Default :func:`bridgedyn.threads.run_threads`: ``BRIDGEDYN_THREADS``,
+        else 1 (more pay only on a machine otherwise idle). A process running several runs
+        at once (a study's worker) gives each 1.
 
     Returns
     -------

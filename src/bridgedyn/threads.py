@@ -130,12 +130,20 @@ def kernel_threads() -> int:
     return 1 if _fork["after_threads"] else numba.get_num_threads()
 
 
+#: A run's threads unless asked (``BRIDGEDYN_THREADS``, ``--threads``, ``threads=``): one.
+#: Two threads made the paper case's direct path 1.4x faster on an otherwise idle 2-core
+#: machine (10.2-10.6 -> 7.3-7.6 s) but slower as soon as other work ran beside it (13.2 s
+#: against 10.7 s with one busy process; a 35 + 45 m bridge 25.4 s against 10.3 s next to a
+#: test suite, 15 Dec 2026): each parallel loop waits for the thread the other work holds
+#: up. More threads are the user's choice for a machine they know to be free.
+DEFAULT_THREADS = 1
+
+
 def run_threads() -> int:
     """The threads a run's compiled kernels and dense products use: ``BRIDGEDYN_THREADS``
-    if set (checked: :func:`check_threads`), else the CPUs this process may run on
-    (``os.sched_getaffinity``), at most :func:`max_threads`; 1 in a process forked after
-    numba's threads started (:func:`forked_after_threads`), with a RuntimeWarning where
-    the variable asks for more.
+    if set (checked: :func:`check_threads`), else :data:`DEFAULT_THREADS`; 1 in a process
+    forked after numba's threads started (:func:`forked_after_threads`), with a
+    RuntimeWarning where the variable asks for more.
 
     Raises
     ------
@@ -152,13 +160,7 @@ def run_threads() -> int:
                           "(start processes with 'spawn' to use more)", RuntimeWarning,
                           stacklevel=2)
         return 1
-    if n is not None:
-        return n
-    try:
-        cores = len(os.sched_getaffinity(0))
-    except AttributeError:                  # not on Linux
-        cores = os.cpu_count() or 1
-    return max(1, min(cores, max_threads()))
+    return DEFAULT_THREADS if n is None else n
 
 
 @contextmanager

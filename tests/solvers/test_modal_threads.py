@@ -66,9 +66,11 @@ def test_numba_runs_two_threads_under_one_omp_thread(two_threads):
         assert set(_thread_ids(64).tolist()) == {0}
 
 
-def test_run_threads_default_is_the_cores_this_process_may_use(monkeypatch):
+def test_run_threads_default_is_one_thread(monkeypatch):
+    """More threads are asked for, not taken: two were slower than one on a machine with other
+    work (th.DEFAULT_THREADS's measured reason)."""
     monkeypatch.delenv(th.THREADS_ENV, raising=False)
-    assert th.run_threads() == min(len(os.sched_getaffinity(0)), th.max_threads())
+    assert th.run_threads() == th.DEFAULT_THREADS == 1
 
 
 @needs_two

@@ -97,8 +97,8 @@ def run(
         "--force", help="Replace the results of an earlier run in the output folder.")] = False,
     threads: Annotated[str | None, typer.Option(
         "--threads", help="Threads of the run's compiled kernels and of the modal transient's "
-                          "dense products (1 to numba's thread count); default: "
-                          "BRIDGEDYN_THREADS or the CPUs this process may use.")] = None,
+                          "dense products (1 to numba's thread count; more only on a machine "
+                          "otherwise idle); default: BRIDGEDYN_THREADS, else 1.")] = None,
 ) -> None:
     """Run the iterative vehicle-bridge analysis of a scenario and write its results.
 
