@@ -1,20 +1,12 @@
-"""Test-wide set-up: one thread per test process, BLAS and numba alike (bridgedyn.threads).
+"""Test-wide set-up: one BLAS thread per test process, as the command line uses
+(bridgedyn.threads; it is set at run time where NumPy is loaded already).
 
-The suite runs on 2 pytest workers (``-n 2``) on 2 cores: a run's default (every core,
-:func:`bridgedyn.threads.run_threads`) in each would oversubscribe them. The parallel paths
-are tested with 2 threads explicitly (tests/solvers/test_modal_threads.py).
+A run's kernels take one thread unless asked (:data:`bridgedyn.threads.DEFAULT_THREADS`), so
+the suite's 2 pytest workers (``-n 2``) do not oversubscribe the 2 cores; the parallel paths
+are tested with 2 threads explicitly (tests/solvers/test_modal_threads.py,
+test_envelope_threads.py).
 """
 
-import os
-
-from bridgedyn.threads import THREADS_ENV, limit_blas_threads
+from bridgedyn.threads import limit_blas_threads
 
 limit_blas_threads()
-os.environ.setdefault(THREADS_ENV, "1")
-
-import numba  # noqa: E402
-from threadpoolctl import threadpool_limits  # noqa: E402
-
-numba.set_num_threads(1)
-# NumPy is loaded by now (bridgedyn's own import), its BLAS at its default: one thread.
-threadpool_limits(1, user_api="blas")

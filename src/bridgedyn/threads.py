@@ -123,11 +123,11 @@ def forked_after_threads() -> bool:
 
 
 def kernel_threads() -> int:
-    """The threads the compiled kernels take now: numba's count for the calling thread
-    (:func:`numba_threads`), 1 in a process :func:`forked_after_threads`."""
-    import numba
-
-    return 1 if _fork["after_threads"] else numba.get_num_threads()
+    """The threads the compiled kernels and dense products take now: the count of the
+    calling thread's innermost :func:`numba_threads` block, else :data:`DEFAULT_THREADS`;
+    1 in a process :func:`forked_after_threads`. Every caller of the solvers, inside a run
+    or not, gets the same default."""
+    return 1 if _fork["after_threads"] else getattr(_local, "n", DEFAULT_THREADS)
 
 
 #: A run's threads unless asked (``BRIDGEDYN_THREADS``, ``--threads``, ``threads=``): one.
@@ -163,19 +163,32 @@ def run_threads() -> int:
     return DEFAULT_THREADS if n is None else n
 
 
+_local = threading.local()         # the count of this thread's numba_threads block
+
+
 @contextmanager
 def numba_threads(n: int) -> Iterator[int]:
-    """numba's threads for the calling thread set to ``n`` (a checked count) inside the block,
-    restored after. ``numba.set_num_threads`` is per calling thread: runs in other threads
-    keep their own."""
-    import numba
+    """The calling thread's kernels on ``n`` threads (a checked count) inside the block
+    (:func:`kernel_threads`), restored after; numba's own count (per calling thread: runs
+    in other threads keep theirs) is set only for more than one, so that a one-thread run
+    never starts numba's thread pool."""
+    outer = getattr(_local, "n", None)
+    _local.n = n
+    before = None
+    if n > 1:
+        import numba
 
-    before = numba.get_num_threads()
-    numba.set_num_threads(n)
+        before = numba.get_num_threads()
+        numba.set_num_threads(n)
     try:
         yield n
     finally:
-        numba.set_num_threads(before)
+        if before is not None:
+            numba.set_num_threads(before)
+        if outer is None:
+            del _local.n
+        else:
+            _local.n = outer
 
 
 _blas_lock = threading.Lock()

@@ -18,24 +18,13 @@ from bridgedyn.coupling import PreparedBridge, SpeedSetup
 from bridgedyn.inputs.scenario import load_scenario
 from bridgedyn.run import road_extent
 from bridgedyn.solvers import envelope as env
+from bridgedyn.threads import numba_threads
 from bridgedyn.units import kmh_to_ms
 
 pytestmark = pytest.mark.skipif(numba.config.NUMBA_NUM_THREADS < 2,
                                 reason="numba has one thread on this machine")
 
 
-class _Threads:
-    """numba's thread count for the calling thread within the block, restored after."""
-
-    def __init__(self, n: int) -> None:
-        self.n = n
-
-    def __enter__(self):
-        self.before = numba.get_num_threads()
-        numba.set_num_threads(self.n)
-
-    def __exit__(self, *exc):
-        numba.set_num_threads(self.before)
 
 
 @pytest.fixture
@@ -112,10 +101,10 @@ def test_two_threads_give_the_one_thread_record_bit_for_bit(paper_80, counted, p
     extreme, companion value, rate, history and read-out equal (tolerance 0); the parallel
     kernels ran on 2 threads only (every chunk with two pairs or more: no least work)."""
     run = _record(paper_80[path], 6000)
-    with _Threads(1):
+    with numba_threads(1):
         one = _arrays(run())
     assert counted == {"refine": 0, "chord": 0}
-    with _Threads(2):
+    with numba_threads(2):
         two = _arrays(run())
     assert counted["refine"] > 0 and counted["chord"] > 0
     assert one.keys() == two.keys()
@@ -136,7 +125,7 @@ def test_chord_residuals_on_two_threads_equal_one_thread(counted):
     res = {}
     for n in (1, 2):
         out, xmax = np.empty((bounds.size - 1, 17)), xmax0.copy()
-        with _Threads(n):
+        with numba_threads(n):
             env.chord_residuals(X, bounds, out, xmax)
         res[n] = out, xmax
     assert counted["chord"] == 1
@@ -153,7 +142,7 @@ def test_small_chunks_stay_on_the_calling_thread(monkeypatch):
     bounds = np.array([0, 32, 64], dtype=np.int64)
     for rows in (65, env.PARALLEL_MIN_ELEMENTS // 8 + 1):
         X = np.ones((rows, 8))
-        with _Threads(2):
+        with numba_threads(2):
             env.chord_residuals(X, bounds, np.empty((2, 8)), np.zeros(8))
     assert ran == [8 * (env.PARALLEL_MIN_ELEMENTS // 8 + 1)]
 

@@ -62,8 +62,8 @@ def test_numba_runs_two_threads_under_one_omp_thread(two_threads):
     (static schedule: each takes its half of the iterations)."""
     assert os.environ.get("OMP_NUM_THREADS") == "1"
     assert set(_thread_ids(64).tolist()) == {0, 1}
-    with th.numba_threads(1):
-        assert set(_thread_ids(64).tolist()) == {0}
+    with th.numba_threads(1):      # the package's kernels then take their serial path
+        assert th.kernel_threads() == 1
 
 
 def test_run_threads_default_is_one_thread(monkeypatch):
@@ -383,3 +383,18 @@ def test_the_command_line_runs_one_blas_thread_though_bridgedyn_loads_numpy_firs
                              env={**env, "OPENBLAS_NUM_THREADS": "2"}, capture_output=True,
                              text=True, check=True)
         assert own.stdout.strip() == "2"
+
+
+def test_solver_callers_outside_a_run_take_the_default_one_thread():
+    """The default is applied where the kernels read their count (kernel_threads), not only
+    in run_scenario: a caller of the solvers outside any numba_threads block (run_iterative,
+    bridgedyn verify, a ModalSuperposition of one's own) gets DEFAULT_THREADS, whatever
+    numba's own count is; a block sets it and restores the default after."""
+    assert th.kernel_threads() == th.DEFAULT_THREADS == 1
+    if th.max_threads() >= TWO:
+        with th.numba_threads(TWO):
+            assert th.kernel_threads() == TWO
+            with th.numba_threads(1):
+                assert th.kernel_threads() == 1
+            assert th.kernel_threads() == TWO
+    assert th.kernel_threads() == 1

@@ -170,17 +170,16 @@ def test_local_cluster_does_its_book_keeping_less_often():
 
 
 def test_a_study_run_takes_one_thread_whatever_bridgedyn_threads_says(monkeypatch):
-    """A study's parallelism is its workers': run_one runs run_scenario on STUDY_THREADS (1)
-    numba threads even where BRIDGEDYN_THREADS asks for 2 (what run_scenario itself would
-    take), and restores the caller's count after."""
+    """A study's parallelism is its workers': run_one runs run_scenario's kernels on
+    STUDY_THREADS (1) threads even where BRIDGEDYN_THREADS asks for 2 (what run_scenario
+    itself would take: checked first), and restores the caller's count after."""
     import importlib
 
-    import numba
-
+    from bridgedyn import threads as th
     from bridgedyn.study import plan_study
     from bridgedyn.study.execute import STUDY_THREADS, run_one
 
-    if numba.config.NUMBA_NUM_THREADS < 2:
+    if th.max_threads() < 2:
         pytest.skip("numba has one thread here")
     # The module, not bridgedyn.run (the package's name for run_scenario).
     run_module = importlib.import_module("bridgedyn.run")
@@ -188,7 +187,7 @@ def test_a_study_run_takes_one_thread_whatever_bridgedyn_threads_says(monkeypatc
     original = run_module._run_speeds
 
     def spy(*args, **kwargs):
-        seen.append(numba.get_num_threads())
+        seen.append(th.kernel_threads())
         return original(*args, **kwargs)
 
     monkeypatch.setenv("BRIDGEDYN_THREADS", "2")
@@ -197,7 +196,17 @@ def test_a_study_run_takes_one_thread_whatever_bridgedyn_threads_says(monkeypatc
                        "overrides": {"analysis.integrator": "modal"},
                        "grid": {"analysis.speeds_kmh": [70]}})
     spec = plan.runs[0]
-    before = numba.get_num_threads()
-    run_one(plan.scenario(spec), spec.speed_kmh, spec.seed)
-    assert seen == [STUDY_THREADS] == [1]
-    assert numba.get_num_threads() == before
+    with th.numba_threads(2):          # the caller's own count
+        run_module.run_scenario(load_scenario_for(plan, spec), threads=None)
+        assert seen == [2]             # the variable's, without the study
+        run_one(plan.scenario(spec), spec.speed_kmh, spec.seed)
+        assert seen == [2, STUDY_THREADS] == [2, 1]
+        assert th.kernel_threads() == 2
+
+
+def load_scenario_for(plan, spec):
+    """The scenario of one planned run, as run_one builds it."""
+    from bridgedyn.inputs.scenario import load_scenario
+
+    return load_scenario({**plan.scenario(spec), "seed": spec.seed}).with_speeds(
+        [spec.speed_kmh])

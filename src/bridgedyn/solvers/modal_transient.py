@@ -167,7 +167,10 @@ class RecordedTransient:
         posS[S] = np.arange(S.size)
         self.spos = posS[self.indices]
         self.S = S
-        self.keep = 2 * self.m * self.n_t * 8 <= KEEP_BYTES
+        # Only an envelope search reads the states again: a run of read-outs alone keeps,
+        # holds and marks none.
+        self.searching = recorder.fixed_D.shape[0] > 0
+        self.keep = self.searching and 2 * self.m * self.n_t * 8 <= KEEP_BYTES
         self._kept: list = []
         self._marks: list = []           # each chunk's starting state (first pass)
         self._held: dict = {}            # chunks computed once, for the later passes
@@ -234,6 +237,8 @@ class RecordedTransient:
         m, n_t = self.m, self.n_t
         coef = self.ms.recurrence_coefficients
         second = self.ms.rates == "second difference"
+        # q'' of the modal equations only for a rates search (its rows of the chunk).
+        modal_rates = not second and getattr(self, "rates", None) is not None
         h2 = self.ms.dt ** 2
         first = not self._marks
         if first:
@@ -249,7 +254,8 @@ class RecordedTransient:
             if first:
                 # The recurrence's state, the rows carried over and q before the chunk:
                 # enough to compute the chunk again alone.
-                self._marks.append((state.copy(), carry_q, carry_a, before))
+                if self.searching:
+                    self._marks.append((state.copy(), carry_q, carry_a, before))
             elif wanted is not None and not wanted[i]:
                 continue
             elif i in self._held:
@@ -262,22 +268,23 @@ class RecordedTransient:
                 state = state0.copy()
             n_rows = t_end - t_start + 1
             # Held chunks are computed into arrays of their own (no copy of the buffers).
-            held = first and not self.keep and \
+            held = first and self.searching and not self.keep and \
                 self._held_bytes + 2 * n_rows * m * 8 <= HOLD_BYTES
+            a_rows = n_rows if modal_rates else 0
             if self.keep or held:
-                Q, A = np.empty((n_rows, m)), np.empty((n_rows if not second else 0, m))
+                Q, A = np.empty((n_rows, m)), np.empty((a_rows, m))
             else:
-                Q, A = Qbuf[:n_rows], Abuf[:n_rows if not second else 0]
+                Q, A = Qbuf[:n_rows], Abuf[:a_rows]
             k = 0
             if carry_q is not None:
                 k = carry_q.shape[0]
                 Q[:k] = carry_q
-                if not second:
+                if modal_rates:
                     A[:k] = carry_a
             if n_rows > k:
                 self._recurrence(coef, state, t_start + k, Q[k:], A[k:])
             carry_q = Q[t_stop - t_start:].copy()
-            carry_a = None if second else A[t_stop - t_start:].copy()
+            carry_a = A[t_stop - t_start:].copy() if modal_rates else None
             rows = t_stop - t_start + 1
             if second and rates is not None and not rates[i]:
                 R = None
@@ -291,7 +298,7 @@ class RecordedTransient:
                     second_difference(*args)
                 before = Q[rows - 2].copy()
             else:
-                R = A[:rows]
+                R = A[:rows] if modal_rates else None
             item = (t_start, Q[:rows], R)
             if self.keep:
                 self._kept.append(item)
