@@ -77,7 +77,8 @@ def test_calibrated_profile_is_the_synthesis_of_the_scaled_psd():
     again = synthesize(scaled, length=700.0, x_start=-120.0, rng=11)
     assert np.abs(prof.elevation - again.elevation).max() <= 1e-12 * np.abs(again.elevation).max()
     assert prof.source == again.source
-    assert achieved == pytest.approx(4.10, rel=1e-12)
+    # The IRI reported is the profile's own (Golden Car on the returned profile), the target.
+    assert achieved == pytest.approx(iri_of_profile(prof), rel=1e-12)
     assert iri_of_profile(again) == pytest.approx(4.10, rel=1e-12)
     # calibrate_to_iri: the same scaled PSD, a Generator left where it was.
     gen = np.random.default_rng(11)

@@ -239,11 +239,13 @@ class DeckOperators:
         return j, frac * b.frame.lengths[b.deck_elements[j]]
 
     # ------------------------------------------------------------ operators
-    def at(self, stations, mode: Literal["node", "consistent"] = "node") -> StepOperator:
+    def at(self, stations, mode: Literal["node", "consistent"] = "node",
+           frames: np.ndarray | None = None) -> StepOperator:
         """Operators at each station (n,); stations off the deck give zero operators.
 
         Column order of the generalised force: [Fx, Fy, Fz, Mx, My, Mz] in the
-        deck frame at the station [kN, kN·m].
+        deck frame at the station [kN, kN·m]. ``frames``: :meth:`frames` of the same
+        stations, for a caller that asks for two operators there (computed if None).
         """
         b = self.bridge
         s_all = np.asarray(stations, dtype=float).ravel()
@@ -253,7 +255,7 @@ class DeckOperators:
         # so that the loaded DOFs are the same whatever the run-up), the weights only of
         # the steps on the deck (a quarter of a run's steps are on the approach or after).
         on = np.flatnonzero(active)
-        R = self._frames(s[on])                                 # (n_on, 3, 3), deck frame rows
+        R = self.frames(s_all) if frames is None else frames    # (n_on, 3, 3), deck frame rows
         if mode == "node":
             idx = self.nearest_node(s)
             blk = self._node_blocks
@@ -277,15 +279,11 @@ class DeckOperators:
             raise InputError("load_mode", mode, "'node' or 'consistent' (or 'wheels' for a run)")
         return StepOperator(rows=rows, weights=W, n_free=self.n_free, active=active)
 
-    def _frames(self, s: np.ndarray) -> np.ndarray:
-        """The deck frames at stations ``s`` (``alignment.frame``), the last ones kept: a
-        placement asks for the load and the read-out operators at the same CM stations."""
-        last = self.__dict__.get("_last_frames")
-        if last is not None and last[0].shape == s.shape and np.array_equal(last[0], s):
-            return last[1]
-        R = self.bridge.alignment.frame(s)
-        self._last_frames = (s.copy(), R)
-        return R
+    def frames(self, stations) -> np.ndarray:
+        """The deck frames (``alignment.frame``, (n_on, 3, 3)) at the ``stations`` that lie
+        on the deck, in their order: what :meth:`at` weights its operators by."""
+        s = np.asarray(stations, dtype=float).ravel()
+        return self.bridge.alignment.frame(s[(s >= 0.0) & (s <= self.bridge.deck_length)])
 
     def geometry(self, stations) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Superelevation φ [rad], signed radius [m] and centroid depth y_s [m] at stations.

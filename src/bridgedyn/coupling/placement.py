@@ -136,7 +136,6 @@ class LoadPlacement:
     path: VehiclePath
     loads: LoadOptions
     cm: StepOperator
-    geometry_cm: tuple
     geometry_wheels: tuple | None
     wheels: tuple
     readouts: tuple
@@ -148,21 +147,23 @@ class LoadPlacement:
               irregularity_from: Literal["centre", "wheels"] = "wheels") -> LoadPlacement:
         """Operators along ``path`` for the load mode and the eq. 9 read-out."""
         per_wheel = loads.load_mode == "wheels"
-        cm = deck.at(path.cm_station, "consistent" if per_wheel else loads.load_mode)
+        # The CM's deck frames, shared by its load and read-out operators.
+        frames = deck.frames(path.cm_station)
+        cm = deck.at(path.cm_station, "consistent" if per_wheel else loads.load_mode, frames)
         wheels = tuple(wheel_operators(deck, path.wheel_stations)) \
             if (per_wheel or irregularity_from == "wheels") else ()
         if irregularity_from == "centre":
             # Interpolated in every load mode: the nearest node would put steps into the road.
             readouts = (cm if per_wheel or loads.load_mode == "consistent"
-                        else deck.at(path.cm_station, "consistent"),)
+                        else deck.at(path.cm_station, "consistent", frames),)
         else:
             readouts = tuple(op.combine(np.array([0.0, 0.0, 1.0, e, 0.0, 0.0]))
                              for op, e in zip(wheels, path.wheel_lateral, strict=True))
-        geometry_cm = deck.geometry(path.cm_station)
-        return cls(vehicle, path, loads, cm, geometry_cm,
+        return cls(vehicle, path, loads, cm,
                    deck.geometry(path.wheel_stations) if per_wheel else None, wheels,
                    readouts, irregularity_from,
-                   CondensedLoad.of(vehicle, path, geometry_cm, loads.centrifugal_mass))
+                   CondensedLoad.of(vehicle, path, deck.geometry(path.cm_station),
+                                    loads.centrifugal_mass))
 
     def deck_forces(self, forces: np.ndarray) -> np.ndarray:
         """Eqs. 4-8: the condensed deck forces (6, n_t) at the CM (what eq. 10 compares),

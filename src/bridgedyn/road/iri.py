@@ -191,7 +191,8 @@ def calibrated_profile(psd: RoadPSD, target_iri: float, *, length: float,
     sqrt(G): the profile of ``psd.scaled(f)`` is that of ``psd`` times sqrt(f) with the
     same random numbers. So the profile is synthesised once, its IRI measured, and it is
     scaled by sqrt(f) with f = (target / IRI)²: the same profile as synthesising the
-    scaled PSD, to round-off (tests/road/test_road_chirp.py), and its IRI is checked.
+    scaled PSD, to round-off, and with the target IRI (both checked by
+    tests/road/test_road_chirp.py).
 
     Parameters
     ----------

@@ -155,16 +155,11 @@ def sprung_vehicle_on_beam(
             return d / speed
         return 2.0 * d / (speed + np.sqrt(np.maximum(speed * speed + 2.0 * acc * d, 0.0)))
 
-    if acc < 0.0:
-        # The reference integrates a moving vehicle: a stop on the beam is outside it.
-        travel = L - x_start - wheel_x.min()
-        if speed * speed + 2.0 * acc * travel < 0.0 and t_end is None:
-            msg = (f"the vehicle braking at {acc} m/s² from {speed} m/s stops after "
-                   f"{-speed * speed / (2.0 * acc):.3f} m, before its last wheel leaves the "
-                   f"beam ({travel:.3f} m): give t_end before the stop")
-            raise ValueError(msg)
     if t_end is None:
         t_end = float(time_to(L - x_start - wheel_x.min()))
+    # The reference integrates a moving vehicle: a stop before t_end (also one before the
+    # last wheel leaves the beam, where time_to's clamped root gives a t_end past the stop)
+    # is outside it.
     if acc < 0.0 and speed + acc * t_end < 0.0:
         msg = (f"the vehicle braking at {acc} m/s² from {speed} m/s stops at "
                f"t = {-speed / acc:.4f} s, before t_end = {t_end} s: the reference covers a "
