@@ -1,7 +1,8 @@
 """Every array of the paper case's run, dumped before a change and compared after it.
 
 ``python benchmarks/compare_paper_case.py dump modal`` (or ``newmark``) writes every array
-of every iteration of every speed (the SpeedRun records, the modes) to
+of every iteration of every speed (the SpeedRun records, the modes; every iteration
+recorded, ``recorded_iterations = "all"``) to
 ``$TMPDIR/paper_case_<integrator>.npz``; ``... cmp modal`` runs the case again and reports
 every array whose largest difference exceeds 1e-9 of the array's largest value (arrays of
 pure round-off, below 1e-9 in their units, compare absolutely).
@@ -49,12 +50,6 @@ def walk(obj, prefix, out, seen):
         return
 
 
-def _outputs_field(key):
-    """Whether ``key`` is an output of an iteration (present but NaN when not recorded)."""
-    return key.rsplit(".", 1)[-1] in ("span_max_displacement", "span_max_positive_moment",
-                                       "span_min_moment", "span_max_torsion")
-
-
 def collect(res):
     out = {}
     walk(res.runs, "runs", out, set())
@@ -65,7 +60,9 @@ def collect(res):
 
 def main():
     what, integ = sys.argv[1], sys.argv[2]
-    sc = load_scenario("anhanguera-900").with_analysis(integrator=integ)
+    # Every iteration recorded: the comparison covers every iteration's arrays.
+    sc = load_scenario("anhanguera-900").with_analysis(integrator=integ,
+                                                       recorded_iterations="all")
     t0 = time.perf_counter()
     res = run_scenario(sc)
     print(f"run {integ}: {time.perf_counter() - t0:.2f} s")
@@ -77,25 +74,13 @@ def main():
         return
     ref = np.load(path)
     bad = 0
-    # Absent by design: the outputs of an iteration not recorded (its record says
-    # outputs == "none": NaN span maxima, no histories or envelopes) and the new field
-    # `outputs` itself (a reference dumped before it existed).
-    unrecorded = {k[: -len(".outputs")] for k, v in arrays.items()
-                  if k.endswith(".outputs") and str(v) == "none"}
-    by_design = {k for k in set(ref.files) | set(arrays)
-                 if (k.endswith(".outputs") and k not in ref.files)
-                 or (any(k.startswith(p + ".") for p in unrecorded)
-                 and (k not in arrays or _outputs_field(k)))}
-    if by_design:
-        print(f"{len(by_design)} arrays absent by design (iterations not recorded: "
-              f"{len(unrecorded)}), skipped")
-    missing = (set(ref.files) ^ set(arrays)) - by_design
+    missing = set(ref.files) ^ set(arrays)
     for k in sorted(missing):
         print("key mismatch:", k, k in ref.files)
         bad += 1
     worst = (0.0, None)
     for k in ref.files:
-        if k not in arrays or k in by_design:
+        if k not in arrays:
             continue
         a, b = ref[k], np.asarray(arrays[k])
         if a.shape != b.shape:
