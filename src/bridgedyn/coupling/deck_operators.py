@@ -239,13 +239,11 @@ class DeckOperators:
         return j, frac * b.frame.lengths[b.deck_elements[j]]
 
     # ------------------------------------------------------------ operators
-    def at(self, stations, mode: Literal["node", "consistent"] = "node",
-           frames: np.ndarray | None = None) -> StepOperator:
+    def at(self, stations, mode: Literal["node", "consistent"] = "node") -> StepOperator:
         """Operators at each station (n,); stations off the deck give zero operators.
 
         Column order of the generalised force: [Fx, Fy, Fz, Mx, My, Mz] in the
-        deck frame at the station [kN, kN·m]. ``frames``: :meth:`frames` of the same
-        stations, for a caller that asks for two operators there (computed if None).
+        deck frame at the station [kN, kN·m].
         """
         b = self.bridge
         s_all = np.asarray(stations, dtype=float).ravel()
@@ -255,7 +253,7 @@ class DeckOperators:
         # so that the loaded DOFs are the same whatever the run-up), the weights only of
         # the steps on the deck (a quarter of a run's steps are on the approach or after).
         on = np.flatnonzero(active)
-        R = self.frames(s_all) if frames is None else frames    # (n_on, 3, 3), deck frame rows
+        R = b.alignment.frame(s[on])                           # (n_on, 3, 3), deck frame rows
         if mode == "node":
             idx = self.nearest_node(s)
             blk = self._node_blocks
@@ -278,12 +276,6 @@ class DeckOperators:
         else:
             raise InputError("load_mode", mode, "'node' or 'consistent' (or 'wheels' for a run)")
         return StepOperator(rows=rows, weights=W, n_free=self.n_free, active=active)
-
-    def frames(self, stations) -> np.ndarray:
-        """The deck frames (``alignment.frame``, (n_on, 3, 3)) at the ``stations`` that lie
-        on the deck, in their order: what :meth:`at` weights its operators by."""
-        s = np.asarray(stations, dtype=float).ravel()
-        return self.bridge.alignment.frame(s[(s >= 0.0) & (s <= self.bridge.deck_length)])
 
     def geometry(self, stations) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Superelevation φ [rad], signed radius [m] and centroid depth y_s [m] at stations.

@@ -147,15 +147,13 @@ class LoadPlacement:
               irregularity_from: Literal["centre", "wheels"] = "wheels") -> LoadPlacement:
         """Operators along ``path`` for the load mode and the eq. 9 read-out."""
         per_wheel = loads.load_mode == "wheels"
-        # The CM's deck frames, shared by its load and read-out operators.
-        frames = deck.frames(path.cm_station)
-        cm = deck.at(path.cm_station, "consistent" if per_wheel else loads.load_mode, frames)
+        cm = deck.at(path.cm_station, "consistent" if per_wheel else loads.load_mode)
         wheels = tuple(wheel_operators(deck, path.wheel_stations)) \
             if (per_wheel or irregularity_from == "wheels") else ()
         if irregularity_from == "centre":
             # Interpolated in every load mode: the nearest node would put steps into the road.
             readouts = (cm if per_wheel or loads.load_mode == "consistent"
-                        else deck.at(path.cm_station, "consistent", frames),)
+                        else deck.at(path.cm_station, "consistent"),)
         else:
             readouts = tuple(op.combine(np.array([0.0, 0.0, 1.0, e, 0.0, 0.0]))
                              for op, e in zip(wheels, path.wheel_lateral, strict=True))
