@@ -180,7 +180,7 @@ def test_second_difference_rates_without_kept_states(problem, monkeypatch):
 
 
 def test_the_refinement_recomputes_only_the_chunks_it_needs(problem, monkeypatch):
-    """Without kept states, the refinement passes run the recurrence again only over the
+    """Without kept states, the refinement pass runs the recurrence again only over the
     chunks with blocks to refine, each from the state the first pass kept at its start: a
     load that leaves the structure halfway (free decay after it) leaves chunks out, and the
     record is the kept one (1e-13: the same numbers) and the reference's (1e-10)."""
@@ -201,7 +201,7 @@ def test_the_refinement_recomputes_only_the_chunks_it_needs(problem, monkeypatch
     monkeypatch.setattr(modal_transient, "modal_recurrence", counted)
     again = ms.run_recorded(F, _recorder(K.shape[0], n_t))
     n_chunks = -(-(n_t - 1) // 256)
-    assert len(calls) < 3 * n_chunks                # the first pass, then fewer than two
+    assert len(calls) < 2 * n_chunks                # the first pass, then fewer chunks
     assert len(calls) > n_chunks                    # ... but some refinement ran
     _assert_same(again, kept, tol=1e-13)
     _assert_same(again, reference_run(ms, F, _recorder(K.shape[0], n_t)))
@@ -211,7 +211,7 @@ def test_the_refinement_recomputes_only_the_chunks_it_needs(problem, monkeypatch
 def test_chunks_held_by_the_first_refinement_are_not_computed_again(problem, monkeypatch,
                                                                     rates):
     """Without kept states (KEEP_BYTES = 0) but room to hold chunks (HOLD_BYTES), the first
-    pass holds the chunks it computes and the refinement passes take them instead of
+    pass holds the chunks it computes and the refinement pass takes them instead of
     running the recurrence again: fewer recurrence calls than without room, and
     the record is the kept one (1e-13: the same numbers), second differences computed
     late (chunks held without them) included."""
@@ -264,7 +264,8 @@ def test_second_difference_kernel_is_the_recorders_second_difference():
 
 def test_selection_kernels_equal_the_numpy_selection():
     """The compiled block bounds and pair selection equal the vectorised numpy
-    expressions they replaced (bounds bit for bit, the same pairs in the same order)."""
+    expressions they replaced (bounds bit for bit, the same pairs in the same order; a bound
+    equal to the threshold is taken only up to the threshold's first step)."""
     from bridgedyn.solvers import envelope as env
 
     rng = np.random.default_rng(4)
@@ -280,22 +281,20 @@ def test_selection_kernels_equal_the_numpy_selection():
     ref = np.stack([hi, -lo], axis=2)
     ref[:, dense] = -np.inf
     np.testing.assert_array_equal(ub, ref)
-    first = env.best_blocks(ub)
-    np.testing.assert_array_equal(first, np.argmax(ref, axis=0))
     thr = np.column_stack([E1.max(axis=0), -E1.min(axis=0)]) + rng.uniform(-0.2, 0.2,
                                                                             (n_out, 2))
-    for stage in (1, 2):
-        pairs, ptr = env.select_pairs(ub, thr, first, stage)
-        if stage == 1:
-            r, s = np.nonzero(np.take_along_axis(ref, first[None], axis=0)[0] > -np.inf)
-            blocks = first[r, s]
-        else:
-            mask = ref >= thr[None]
-            mask[first, np.arange(n_out)[:, None], np.arange(2)[None, :]] = False
-            blocks, r, s = np.nonzero(mask)
-        order = np.argsort(blocks, kind="stable")
-        np.testing.assert_array_equal(pairs, np.column_stack([r[order], s[order]]))
-        np.testing.assert_array_equal(ptr, np.searchsorted(blocks[order], np.arange(n_b + 1)))
+    ends = np.arange(n_b + 1) * 8
+    tie = rng.integers(0, 8 * n_b, (n_out, 2))
+    # Ties: some bounds equal to the threshold, before and after its step.
+    ub[5, 3, 0], ub[30, 3, 0], tie[3, 0] = thr[3, 0], thr[3, 0], ends[20]
+    ub[0, 7, 1], tie[7, 1] = thr[7, 1], 0
+    ref = ub.copy()
+    pairs, ptr = env.select_pairs(ub, thr, tie, ends)
+    mask = (ref > thr[None]) | ((ref == thr[None]) & (ends[:-1, None, None] <= tie[None]))
+    assert mask[5, 3, 0] and not mask[30, 3, 0] and mask[0, 7, 1]
+    blocks, r, s = np.nonzero(mask)
+    np.testing.assert_array_equal(pairs, np.column_stack([r, s]))
+    np.testing.assert_array_equal(ptr, np.searchsorted(blocks, np.arange(n_b + 1)))
 
 
 @pytest.mark.parametrize("n_t", [1, 2, 3, 257, 513])
@@ -349,3 +348,45 @@ def test_time_major_running_extremes_equal_the_row_major_ones():
         b.update_steps(k * 700, Z)
     for x, y in zip(a.result().__dict__.values(), b.result().__dict__.values(), strict=True):
         np.testing.assert_array_equal(x, y)
+
+
+def test_single_precision_chord_bounds_never_fall_below_the_exact_product():
+    """The first pass's chord bounds (single precision, factors rounded up, widened,
+    :meth:`_Search._chord_bounds`) are at least the exact ``res @ |A|ᵀ`` (``math.fsum`` of
+    each row's products, exact to one rounding) and at most 2⁻⁷ above it, for magnitudes
+    from the subnormal range to 1e30, a zero row staying exactly zero."""
+    import math
+    from types import SimpleNamespace
+
+    rng = np.random.default_rng(7)
+    m, n_b = 300, 9
+    A = rng.normal(size=(6, m)) * 10.0 ** rng.uniform(-30, 6, (6, m))
+    A[2] = 0.0
+    A[4, :150] = 1e-40                                    # subnormal in single precision
+    res = rng.uniform(0, 1, (n_b, m)) * 10.0 ** rng.uniform(-44, 20, (n_b, m))
+    res[3] = 0.0
+    maps = modal_transient.OutputMaps(A, None, None)
+    out = np.empty((n_b, A.shape[0]))
+    modal_transient._Search._chord_bounds(SimpleNamespace(maps=maps), res, out, 1)
+    exact = np.array([[math.fsum(res[b] * np.abs(A[r])) for r in range(A.shape[0])]
+                      for b in range(n_b)])
+    assert (out >= exact).all()
+    assert (out <= exact * (1 + 2.0 ** -7) + maps.floor[None]).all()
+    assert (out[:, 2] == 0.0).all() and (out[3] == maps.floor).all()
+
+
+def test_block_products_gathered_over_chunks_give_the_same_record(problem, monkeypatch):
+    """The first pass's end values and chord bounds computed chunk by chunk
+    (STAGE_BLOCKS = 1) and gathered over many chunks (the default) give the same record
+    (1e-13: only BLAS's blocking of the products differs), with kept and recomputed
+    states."""
+    K, M, md, F, n_t = problem
+    ms = ModalSuperposition(K, M, md, (0.4, 2e-3), 2e-3)
+    monkeypatch.setattr(modal_transient, "CHUNK_STEPS", 256)
+    for keep in (modal_transient.KEEP_BYTES, 0):
+        monkeypatch.setattr(modal_transient, "KEEP_BYTES", keep)
+        monkeypatch.setattr(modal_transient, "STAGE_BLOCKS", 128)
+        gathered = ms.run_recorded(F, _recorder(K.shape[0], n_t))
+        monkeypatch.setattr(modal_transient, "STAGE_BLOCKS", 1)
+        alone = ms.run_recorded(F, _recorder(K.shape[0], n_t))
+        _assert_same(gathered, alone, tol=1e-13)

@@ -164,50 +164,39 @@ def block_bounds(E1, D1, tol, dense, ub):
                 ub[b, r, 1] = -(min(e0, e1) - D1[b, r] - tol[r])
 
 
-@nb.njit(cache=True)
-def best_blocks(ub):
-    """The block of the largest bound of each (row, sense) (the first of equal ones)."""
-    n_b, n_rows = ub.shape[0], ub.shape[1]
-    first = np.zeros((n_rows, 2), dtype=np.int64)
-    top = ub[0].copy()
-    for b in range(1, n_b):               # in memory order
-        for r in range(n_rows):
-            for s in range(2):
-                if ub[b, r, s] > top[r, s]:
-                    top[r, s] = ub[b, r, s]
-                    first[r, s] = b
-    return first
+@nb.njit(cache=True, inline="always")
+def _may_win(ub, thr, start, tie_step):
+    """Whether a block starting at step ``start`` with the bound ``ub`` can beat ``thr`` (a
+    value attained, first at ``tie_step``), or tie it at an earlier or the same step."""
+    return ub > thr or (ub == thr and start <= tie_step)
 
 
 @nb.njit(cache=True)
-def select_pairs(ub, thr, first, stage):
-    """The (row, sense) pairs to refine in each block, in block order, then row, sense:
-    stage 1 the block ``first`` of each pair whose bound is finite; stage 2 every other
-    block whose bound reaches ``thr`` (n_rows, 2). Returns (pairs (p, 2), ptr (n_b + 1))."""
+def select_pairs(ub, thr, tie_step, ends):
+    """The (row, sense) pairs to refine in each block, in block order, then row, sense: every
+    block whose bound exceeds ``thr`` (n_rows, 2, sense-signed: a value attained), or equals
+    it and starts (``ends``) no later than ``tie_step`` (n_rows, 2), the first step known to
+    attain it: a block after it can at best tie at a later step, and a tie goes to the first
+    step (a row that is zero throughout refines one block, not all of them). Returns (pairs
+    (p, 2), ptr (n_b + 1))."""
     n_b, n_rows = ub.shape[0], ub.shape[1]
     count = np.zeros(n_b + 1, dtype=np.int64)
-    for pass_ in range(2):
-        if pass_ == 1:
-            for b in range(n_b):
-                count[b + 1] += count[b]
-            pairs = np.empty((count[n_b], 2), dtype=np.int64)
-            fill = count[:n_b].copy()
-        for b in range(n_b if stage == 2 else 1):
-            for r in range(n_rows):
-                for s in range(2):
-                    if stage == 1:
-                        k = first[r, s]
-                        take = ub[k, r, s] > -np.inf
-                    else:
-                        k = b
-                        take = ub[b, r, s] >= thr[r, s] and first[r, s] != b
-                    if take:
-                        if pass_ == 0:
-                            count[k + 1] += 1
-                        else:
-                            pairs[fill[k], 0] = r
-                            pairs[fill[k], 1] = s
-                            fill[k] += 1
+    for b in range(n_b):
+        for r in range(n_rows):
+            for s in range(2):
+                if _may_win(ub[b, r, s], thr[r, s], ends[b], tie_step[r, s]):
+                    count[b + 1] += 1
+    for b in range(n_b):
+        count[b + 1] += count[b]
+    pairs = np.empty((count[n_b], 2), dtype=np.int64)
+    fill = count[:n_b].copy()
+    for b in range(n_b):
+        for r in range(n_rows):
+            for s in range(2):
+                if _may_win(ub[b, r, s], thr[r, s], ends[b], tie_step[r, s]):
+                    pairs[fill[b], 0] = r
+                    pairs[fill[b], 1] = s
+                    fill[b] += 1
     return pairs, count
 
 

@@ -11,12 +11,13 @@ asked, not the n_outputs × n_steps product:
    product per chunk; the step read-outs from the rows they need;
 4. the envelopes of every other output, exactly, by branch and bound on blocks of steps
    (:mod:`~bridgedyn.solvers.envelope`): a first pass evaluates every output at the block
-   ends and bounds it in between; two more passes refine the blocks that can hold an
-   extreme (each extreme's most promising block, then the others that can still beat
-   it). With few modes the states of the first pass are kept; with many (memory above
-   :data:`KEEP_BYTES`) the recurrence runs again (the same numbers) from the state kept
-   at each chunk's start, only over the chunks with blocks to refine, except for the
-   chunks the first pass held (:data:`HOLD_BYTES`).
+   ends and bounds it in between (the products of many chunks' blocks gathered into one,
+   the bounds in single precision, widened); one more pass refines, in time order, the
+   blocks that can beat the largest value at the block ends. With few modes the states of
+   the first pass are kept; with many (memory above :data:`KEEP_BYTES`) the recurrence
+   runs again (the same numbers) from the state kept at each chunk's start, only over the
+   chunks with blocks to refine, except for the chunks the first pass held
+   (:data:`HOLD_BYTES`).
 
 Units: those of the integrator (t, kN, m, s).
 """
@@ -74,6 +75,18 @@ KEEP_BYTES = 256 * 2 ** 20
 #: chunks) 1.84 -> 1.71 s a transient, 128 MiB 1.80 s; the direct case's peak resident
 #: memory 670 MB without, 930 MB with 256 MiB held: 128 MiB keeps it well below 1 GB.
 HOLD_BYTES = 128 * 2 ** 20
+
+#: Blocks whose end values and chord bounds are computed in one product (the first pass
+#: gathers them from its chunks: a chunk of every mode has 16 blocks).
+STAGE_BLOCKS = 128
+
+#: Widening of the single-precision chord bounds (:meth:`_Search._chord_bounds`). Its factors
+#: rounded up to single precision, a sum of n products of terms >= 0 computed in any order
+#: is at least (1 − (n + 1) 2⁻²⁴) of the exact sum less n times the smallest subnormal
+#: (underflow; added back); 1 + 2⁻⁸ covers the relative part for n up to
+#: :data:`CHORD_SINGLE_MAX` columns, beyond which the product is in double precision.
+CHORD_WIDEN = 1.0 + 2.0 ** -8
+CHORD_SINGLE_MAX = 2 ** 15
 
 #: Least work [modes × steps] of a kernel call worth numba's threads (below it, one thread:
 #: a parallel launch costs ~10-50 µs).
@@ -134,6 +147,14 @@ def dense_product(X, AT, out, threads: int) -> None:
             f.result()
 
 
+def single_up(x: np.ndarray) -> np.ndarray:
+    """x (>= 0) in single precision, each value rounded up (never below x)."""
+    y = x.astype(np.float32)
+    low = y < x
+    y[low] = np.nextafter(y[low], np.float32(np.inf))
+    return y
+
+
 class OutputMaps:
     """The dt-independent maps of one output set: ``A = O_D Φ_D``, ``B = O_D R_DS`` and
     ``R_DS`` (None without correction), dense, with what the envelope search needs."""
@@ -145,6 +166,11 @@ class OutputMaps:
         self.B = np.ascontiguousarray(B) if B is not None else np.zeros((n_out, 0))
         self.BT = np.ascontiguousarray(self.B.T)
         self.absA = np.abs(self.A)
+        # The chord bounds' product in single precision (half the time of double's): the
+        # terms are >= 0, so widening covers its round-off (CHORD_WIDEN).
+        self.absA32 = single_up(self.absA)
+        self.floor = float(np.finfo(np.float32).smallest_subnormal) * \
+            np.where(self.absA.any(axis=1), self.absA.sum(axis=1) + self.A.shape[1], 0.0)
         self.absBT = np.abs(self.BT)
         self.finite = np.isfinite(self.A).all(axis=1) & np.isfinite(self.B).all(axis=1)
 
@@ -359,22 +385,22 @@ class RecordedTransient:
                 rate_hist[:, t_start:t_start + own] = \
                     Ya[:, self.rates.dense_pos_of(rec.rate_history)].T
         searches = [s for s in (self.out, self.rates) if s is not None]
-        # Stage 1: each extreme's most promising block; stage 2: the blocks that can still
-        # beat (or tie at an earlier step) what stage 1 found. Each replays only the chunks
-        # with blocks to refine (kept, or computed again from their starting states).
-        for stage in (1, 2):
-            for srch in searches:
-                srch.select(stage)
-            has = [[srch.has_pairs(t_start, t_stop - t_start + 1) for t_start, t_stop, _ in plan]
-                   for srch in searches]
-            wanted = [any(h) for h in zip(*has, strict=True)]
-            rates = has[-1] if self.rates is not None else [False] * len(plan)
-            if any(wanted):
-                for t_start, Q, Qdd in self.chunks(wanted, rates, hold=stage == 1):
-                    if self.out is not None:
-                        self.out.second_pass(t_start, Q)
-                    if Qdd is not None and self.rates is not None:
-                        self.rates.second_pass(t_start, Qdd)
+        # The blocks that can beat (or tie at an earlier step) the largest value found at the
+        # block ends, refined in one replay of the chunks that have any (kept, held, or
+        # computed again from their starting states), in time order: each block's search
+        # starts from the best value of those before it.
+        for srch in searches:
+            srch.select()
+        has = [[srch.has_pairs(t_start, t_stop - t_start + 1) for t_start, t_stop, _ in plan]
+               for srch in searches]
+        wanted = [any(h) for h in zip(*has, strict=True)]
+        rates = has[-1] if self.rates is not None else [False] * len(plan)
+        if any(wanted):
+            for t_start, Q, Qdd in self.chunks(wanted, rates):
+                if self.out is not None:
+                    self.out.second_pass(t_start, Q)
+                if Qdd is not None and self.rates is not None:
+                    self.rates.second_pass(t_start, Qdd)
         self._kept, self._marks, self._buffers = [], [], None   # not needed any more
         self._held, self._held_bytes = {}, 0
         if self.out is None:
@@ -439,6 +465,7 @@ class _Search:
         self.dense_ext = _RunningExtremes(self.dense.size, pos[comp[self.dense]])
         self.dense_max = np.full(self.dense.size, -np.inf)
         self.dense_min = np.full(self.dense.size, np.inf)
+        self._staged, self._stage_b0, self._stage_e, self._stage_r = 0, 0, None, None
         self.E1 = np.zeros((self.n_b + 1, n_out))
         self.D1 = np.zeros((self.n_b, n_out))
         self.xmax = np.zeros(run.m)
@@ -464,23 +491,17 @@ class _Search:
     def first_pass(self, t_start, X, own) -> np.ndarray:
         """Block end values and bounds of every row; every step of the dense rows (returned,
         time-major (own, n_dense))."""
-        run, maps = self.run, self.maps
+        run = self.run
         bi0, bi1 = self._blocks_in(t_start, X.shape[0])
         last = bi1 == self.n_b
         e_rows = self.ends[bi0:bi1 + (1 if last else 0)] - t_start
-        threads = run.threads
-        dense_product(X[e_rows], maps.A.T, self.E1[bi0:bi0 + e_rows.size], threads)
         bounds = (self.ends[bi0:bi1 + 1] - t_start).astype(np.int64)
         res = np.empty((bi1 - bi0, X.shape[1]))
         env.chord_residuals(X, bounds, res, self.xmax)
-        dense_product(res, maps.absA.T, self.D1[bi0:bi1], threads)
+        self._stage(bi0, X[e_rows], res, last)
         Yd = np.empty((own, self.dense.size))      # time-major
-        dense_product(X[:own], self.A_dense.T, Yd, threads)
+        dense_product(X[:own], self.A_dense.T, Yd, run.threads)
         if self.lag:
-            # Blocks × loaded DOFs × outputs of work: on the threads when there is enough.
-            level1 = lag_level1_parallel if run._parallel(X.shape[0]) else lag_level1
-            level1(bi0, bi1, self.ends, run.live_ptr, run.live, run.z_ptr, run.Z, run.E,
-                   run.tail, maps.BT, maps.absBT, self.E1, self.D1)
             lag_outputs(self.BT_dense, run.indptr, run.spos, run.data, run.E, run.b0, run.b1,
                         self.lag_state, t_start, Yd)
         if Yd.shape[1]:
@@ -488,6 +509,70 @@ class _Search:
             np.minimum(self.dense_min, Yd.min(axis=0), out=self.dense_min)
             self.dense_ext.update_steps(t_start, Yd)
         return Yd
+
+    def _stage(self, bi0, Xe, res, last) -> None:
+        """Gather the blocks' end states Xe and chord residuals res of a chunk (blocks bi0 ..)
+        until :data:`STAGE_BLOCKS` blocks wait, then their end values and bounds in one
+        product each (:meth:`_block_products`): a chunk of many modes has few blocks, and a
+        product of few rows runs at half BLAS's speed (it streams the output maps)."""
+        n = res.shape[0]
+        if self._staged and self._staged + n > STAGE_BLOCKS:
+            self._flush()
+        if n >= STAGE_BLOCKS:
+            self._block_products(bi0, Xe, res, last)
+            return
+        if self._stage_e is None:
+            m = res.shape[1]
+            self._stage_e = np.empty((STAGE_BLOCKS + 1, m))
+            self._stage_r = np.empty((STAGE_BLOCKS, m))
+        k = self._staged
+        if k == 0:
+            self._stage_b0 = bi0
+        self._stage_e[k:k + Xe.shape[0]] = Xe
+        self._stage_r[k:k + n] = res
+        self._staged = k + n
+        if last:
+            self._flush(last=True)
+
+    def _flush(self, last: bool = False) -> None:
+        k = self._staged
+        self._block_products(self._stage_b0, self._stage_e[:k + (1 if last else 0)],
+                             self._stage_r[:k], last)
+        self._staged = 0
+
+    def _block_products(self, b0, Xe, res, last) -> None:
+        """E1 and D1 of the blocks b0 .. b0 + n − 1 (n = res's rows; and E1 of the run's last
+        step if ``last``) from their end states Xe and chord residuals res, with the lag's
+        part of both."""
+        run, maps = self.run, self.maps
+        b1 = b0 + res.shape[0]
+        dense_product(Xe, maps.A.T, self.E1[b0:b0 + Xe.shape[0]], run.threads)
+        self._chord_bounds(res, self.D1[b0:b1], run.threads)
+        if self.lag:
+            # Blocks × loaded DOFs × outputs of work: on the threads when there is enough.
+            steps = int(self.ends[b1] - self.ends[b0]) + 1
+            level1 = lag_level1_parallel if run._parallel(steps) else lag_level1
+            level1(b0, b1, self.ends, run.live_ptr, run.live, run.z_ptr, run.Z, run.E,
+                   run.tail, maps.BT, maps.absBT, self.E1, self.D1)
+
+    def _chord_bounds(self, res, out, threads) -> None:
+        """``out ≥ res @ |A|ᵀ``: each block's bound of every row's departure from its chord,
+        from the columns' chord residuals res (n_blocks, m). With up to
+        :data:`CHORD_SINGLE_MAX` columns, a single-precision product of the factors rounded
+        up, widened to cover its round-off (:data:`CHORD_WIDEN`) and underflow (a row with a
+        non-zero coefficient gets (m + Σ|A_r|) smallest subnormals more; a zero row stays
+        zero: its bound is exact). A bound only prunes: the envelopes are the same numbers
+        as with the double-precision product."""
+        maps = self.maps
+        if res.shape[1] > CHORD_SINGLE_MAX:
+            dense_product(res, maps.absA.T, out, threads)
+            return
+        low = np.empty(out.shape, dtype=np.float32)
+        # Widened before rounding: at least res, but for what a subnormal loses (< 2⁻¹⁵⁰).
+        res32 = (res * (1.0 + 2.0 ** -22)).astype(np.float32)
+        dense_product(res32, maps.absA32.T, low, threads)
+        np.multiply(low, CHORD_WIDEN, out=out)
+        out += maps.floor
 
     def _prepare(self) -> None:
         """Tolerances, first bounds and the blocks' bounds, once after the first pass."""
@@ -501,22 +586,19 @@ class _Search:
         self.tol = env.TOLERANCE * scale
         E1 = self.E1
         self.bound = np.column_stack([E1.max(axis=0), -E1.min(axis=0)])
+        # The first step of each bound (a value attained at a block end).
+        self.bound_step = self.ends[np.column_stack([E1.argmax(axis=0), E1.argmin(axis=0)])]
         self.ub = np.empty((self.n_b, self.n_out, 2))     # sense-signed
         dense = np.zeros(self.n_out, dtype=np.bool_)
         dense[self.dense] = True
         env.block_bounds(E1, self.D1, self.tol, dense, self.ub)
-        self.first = env.best_blocks(self.ub)
 
-    def select(self, stage: int) -> None:
-        """The (block, row, sense) to refine: stage 1 each extreme's block of the largest
-        bound; stage 2 the others that can still beat (or tie) what stage 1 found."""
-        if stage == 1:
-            self._prepare()
-            thr = self.bound
-        else:
-            thr = np.where(self.step >= 0, np.maximum(self.bound, self.best), self.bound)
-        self.pairs, self.pair_ptr = env.select_pairs(self.ub, np.ascontiguousarray(thr),
-                                                     self.first, stage)
+    def select(self) -> None:
+        """The (block, row, sense) to refine: every block whose bound reaches the largest
+        value at the block ends, but a block that can only tie it at a later step."""
+        self._prepare()
+        self.pairs, self.pair_ptr = env.select_pairs(self.ub, self.bound, self.bound_step,
+                                                     self.ends)
 
     def second_pass(self, t_start, X) -> None:
         """Refine the chosen blocks of this chunk (blocks in time order)."""
