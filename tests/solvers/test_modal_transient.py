@@ -373,6 +373,14 @@ def test_single_precision_chord_bounds_never_fall_below_the_exact_product():
     assert (out >= exact).all()
     assert (out <= exact * (1 + 2.0 ** -7) + maps.floor[None]).all()
     assert (out[:, 2] == 0.0).all() and (out[3] == maps.floor).all()
+    # Many terms of one size: the single-precision sums' own round-off (without the
+    # widening, 13 of these 800 bounds fall up to 8e-8 below the exact product).
+    A, res = rng.uniform(0.5, 1, (40, 3000)), rng.uniform(0.5, 1, (20, 3000))
+    maps = modal_transient.OutputMaps(A, None, None)
+    out = np.empty((20, 40))
+    modal_transient._Search._chord_bounds(SimpleNamespace(maps=maps), res, out, 1)
+    exact = np.array([[math.fsum(res[b] * A[r]) for r in range(40)] for b in range(20)])
+    assert (out >= exact).all() and (out <= exact * (1 + 2.0 ** -7)).all()
 
 
 def test_block_products_gathered_over_chunks_give_the_same_record(problem, monkeypatch):
