@@ -263,35 +263,37 @@ def test_second_difference_kernel_is_the_recorders_second_difference():
 
 
 def test_selection_kernels_equal_the_numpy_selection():
-    """The compiled block bounds and pair selection equal the vectorised numpy
-    expressions they replaced (bounds bit for bit, the same pairs in the same order; a bound
+    """The compiled block-end extremes and pair selection equal the vectorised numpy
+    expressions (the same values and first steps; the same pairs in the same order; a bound
     equal to the threshold is taken only up to the threshold's first step)."""
     from bridgedyn.solvers import envelope as env
 
     rng = np.random.default_rng(4)
     n_b, n_out = 37, 23
     E1, D1 = rng.normal(size=(n_b + 1, n_out)), rng.uniform(0, 0.3, (n_b, n_out))
+    E1[[3, 9, 20], 5] = E1[:, 5].max()                # a maximum attained three times
     tol = rng.uniform(0, 1e-3, n_out)
     dense = np.zeros(n_out, dtype=bool)
     dense[[2, 11]] = True
-    ub = np.empty((n_b, n_out, 2))
-    env.block_bounds(E1, D1, tol, dense, ub)
+    ends = np.arange(n_b + 1) * 8
+    top, steps = env.block_end_extremes(E1, ends)
+    np.testing.assert_array_equal(top, np.column_stack([E1.max(axis=0), -E1.min(axis=0)]))
+    np.testing.assert_array_equal(steps, ends[np.column_stack([E1.argmax(axis=0),
+                                                               E1.argmin(axis=0)])])
+    assert steps[5, 0] == ends[3]
+    # Ties: blocks 5 and 30 of row 3 with the same bound, the threshold, first attained
+    # at the step ends[20], between them.
+    E1[[30, 31], 3], D1[30, 3] = E1[[5, 6], 3], D1[5, 3]
     hi = np.maximum(E1[:-1], E1[1:]) + D1 + tol
     lo = np.minimum(E1[:-1], E1[1:]) - D1 - tol
-    ref = np.stack([hi, -lo], axis=2)
-    ref[:, dense] = -np.inf
-    np.testing.assert_array_equal(ub, ref)
-    thr = np.column_stack([E1.max(axis=0), -E1.min(axis=0)]) + rng.uniform(-0.2, 0.2,
-                                                                            (n_out, 2))
-    ends = np.arange(n_b + 1) * 8
+    ub = np.stack([hi, -lo], axis=2)
+    thr = top + rng.uniform(-0.2, 0.2, (n_out, 2))
     tie = rng.integers(0, 8 * n_b, (n_out, 2))
-    # Ties: some bounds equal to the threshold, before and after its step.
-    ub[5, 3, 0], ub[30, 3, 0], tie[3, 0] = thr[3, 0], thr[3, 0], ends[20]
-    ub[0, 7, 1], tie[7, 1] = thr[7, 1], 0
-    ref = ub.copy()
-    pairs, ptr = env.select_pairs(ub, thr, tie, ends)
-    mask = (ref > thr[None]) | ((ref == thr[None]) & (ends[:-1, None, None] <= tie[None]))
-    assert mask[5, 3, 0] and not mask[30, 3, 0] and mask[0, 7, 1]
+    thr[3, 0], tie[3, 0] = ub[5, 3, 0], ends[20]
+    pairs, ptr = env.select_pairs(E1, D1, tol, dense, thr, tie, ends)
+    mask = (ub > thr[None]) | ((ub == thr[None]) & (ends[:-1, None, None] <= tie[None]))
+    mask[:, dense] = False
+    assert mask[5, 3, 0] and not mask[30, 3, 0]
     blocks, r, s = np.nonzero(mask)
     np.testing.assert_array_equal(pairs, np.column_stack([r, s]))
     np.testing.assert_array_equal(ptr, np.searchsorted(blocks, np.arange(n_b + 1)))

@@ -147,56 +147,76 @@ def _chord_residuals_parallel(X, bounds, out, xmax, threads):
 
 
 @nb.njit(cache=True)
-def block_bounds(E1, D1, tol, dense, ub):
-    """Each block's bound of every row, sense-signed (n_b, n_rows, 2):
-    ``max(E1[b], E1[b + 1]) + D1[b] + tol`` and ``−(min(E1[b], E1[b + 1]) − D1[b] − tol)``
-    from the values at the block ends E1 (n_b + 1, n_rows) and the chord bounds D1
-    (n_b, n_rows); −inf for the ``dense`` rows (evaluated at every step)."""
-    n_b, n_rows = D1.shape
-    for b in range(n_b):
+def block_end_extremes(E1, ends):
+    """The largest value at the block ends of every row, sense-signed (n_rows, 2: the
+    maximum, the minimum negated), and the first step that attains each, from the values
+    E1 (n_b + 1, n_rows) at the steps ``ends``, in one sweep of E1."""
+    n_e, n_rows = E1.shape
+    top = np.empty((n_rows, 2))
+    at = np.zeros((n_rows, 2), dtype=np.int64)
+    for r in range(n_rows):
+        top[r, 0] = E1[0, r]
+        top[r, 1] = -E1[0, r]
+    for i in range(1, n_e):
         for r in range(n_rows):
-            if dense[r]:
-                ub[b, r, 0] = -np.inf
-                ub[b, r, 1] = -np.inf
-            else:
-                e0, e1 = E1[b, r], E1[b + 1, r]
-                ub[b, r, 0] = max(e0, e1) + D1[b, r] + tol[r]
-                ub[b, r, 1] = -(min(e0, e1) - D1[b, r] - tol[r])
+            v = E1[i, r]
+            if v > top[r, 0]:
+                top[r, 0] = v
+                at[r, 0] = i
+            if -v > top[r, 1]:
+                top[r, 1] = -v
+                at[r, 1] = i
+    steps = np.empty((n_rows, 2), dtype=np.int64)
+    for r in range(n_rows):
+        steps[r, 0] = ends[at[r, 0]]
+        steps[r, 1] = ends[at[r, 1]]
+    return top, steps
 
 
 @nb.njit(cache=True, inline="always")
-def _may_win(ub, thr, start, tie_step):
-    """Whether a block starting at step ``start`` with the bound ``ub`` can beat ``thr`` (a
-    value attained, first at ``tie_step``), or tie it at an earlier or the same step."""
+def _may_win(E1, D1, tol, b, r, s, thr, start, tie_step):
+    """Whether block b of row r can beat ``thr`` in the sense s (0: maximum, 1: minimum;
+    its bound ``max(E1[b], E1[b + 1]) + D1[b] + tol`` above, ``min(..) − D1[b] − tol``
+    below), or tie it at a step no later than ``tie_step``, the first known to attain it (a
+    tie goes to the first step)."""
+    e0, e1 = E1[b, r], E1[b + 1, r]
+    if s == 0:
+        ub = max(e0, e1) + D1[b, r] + tol[r]
+    else:
+        ub = -(min(e0, e1) - D1[b, r] - tol[r])
     return ub > thr or (ub == thr and start <= tie_step)
 
 
 @nb.njit(cache=True)
-def select_pairs(ub, thr, tie_step, ends):
-    """The (row, sense) pairs to refine in each block, in block order, then row, sense: every
-    block whose bound exceeds ``thr`` (n_rows, 2, sense-signed: a value attained), or equals
-    it and starts (``ends``) no later than ``tie_step`` (n_rows, 2), the first step known to
-    attain it: a block after it can at best tie at a later step, and a tie goes to the first
-    step (a row that is zero throughout refines one block, not all of them). Returns (pairs
-    (p, 2), ptr (n_b + 1))."""
-    n_b, n_rows = ub.shape[0], ub.shape[1]
+def select_pairs(E1, D1, tol, dense, thr, tie_step, ends):
+    """The (row, sense) pairs to refine in each block, in block order, then row, sense:
+    every block whose bound (from the values at the block ends E1 (n_b + 1, n_rows), the
+    chord bounds D1 (n_b, n_rows) and the tolerances tol (n_rows,): :func:`_may_win`)
+    exceeds ``thr`` (n_rows, 2, sense-signed: a value attained), or equals it and starts
+    (``ends``) no later than ``tie_step`` (n_rows, 2): a block after it can at best tie at a
+    later step (a row that is zero throughout refines one block, not all of them). The
+    ``dense`` rows (evaluated at every step) have none. Returns (pairs (p, 2), ptr
+    (n_b + 1))."""
+    n_b, n_rows = D1.shape
     count = np.zeros(n_b + 1, dtype=np.int64)
     for b in range(n_b):
         for r in range(n_rows):
-            for s in range(2):
-                if _may_win(ub[b, r, s], thr[r, s], ends[b], tie_step[r, s]):
-                    count[b + 1] += 1
+            if not dense[r]:
+                for s in range(2):
+                    if _may_win(E1, D1, tol, b, r, s, thr[r, s], ends[b], tie_step[r, s]):
+                        count[b + 1] += 1
     for b in range(n_b):
         count[b + 1] += count[b]
     pairs = np.empty((count[n_b], 2), dtype=np.int64)
     fill = count[:n_b].copy()
     for b in range(n_b):
         for r in range(n_rows):
-            for s in range(2):
-                if _may_win(ub[b, r, s], thr[r, s], ends[b], tie_step[r, s]):
-                    pairs[fill[b], 0] = r
-                    pairs[fill[b], 1] = s
-                    fill[b] += 1
+            if not dense[r]:
+                for s in range(2):
+                    if _may_win(E1, D1, tol, b, r, s, thr[r, s], ends[b], tie_step[r, s]):
+                        pairs[fill[b], 0] = r
+                        pairs[fill[b], 1] = s
+                        fill[b] += 1
     return pairs, count
 
 

@@ -575,7 +575,7 @@ class _Search:
         out += maps.floor
 
     def _prepare(self) -> None:
-        """Tolerances, first bounds and the blocks' bounds, once after the first pass."""
+        """Tolerances and the largest values at the block ends, once after the first pass."""
         run, maps = self.run, self.maps
         scale = maps.absA @ self.xmax
         if self.lag:
@@ -584,21 +584,17 @@ class _Search:
             f_max = float(np.abs(run.data).max()) if run.data.size else 0.0
             scale = scale + maps.absBT.sum(axis=0) * f_max + np.abs(run.tail).max(axis=0)
         self.tol = env.TOLERANCE * scale
-        E1 = self.E1
-        self.bound = np.column_stack([E1.max(axis=0), -E1.min(axis=0)])
-        # The first step of each bound (a value attained at a block end).
-        self.bound_step = self.ends[np.column_stack([E1.argmax(axis=0), E1.argmin(axis=0)])]
-        self.ub = np.empty((self.n_b, self.n_out, 2))     # sense-signed
-        dense = np.zeros(self.n_out, dtype=np.bool_)
-        dense[self.dense] = True
-        env.block_bounds(E1, self.D1, self.tol, dense, self.ub)
+        # The largest value at the block ends, and its first step.
+        self.bound, self.bound_step = env.block_end_extremes(self.E1, self.ends)
 
     def select(self) -> None:
         """The (block, row, sense) to refine: every block whose bound reaches the largest
         value at the block ends, but a block that can only tie it at a later step."""
         self._prepare()
-        self.pairs, self.pair_ptr = env.select_pairs(self.ub, self.bound, self.bound_step,
-                                                     self.ends)
+        dense = np.zeros(self.n_out, dtype=np.bool_)
+        dense[self.dense] = True
+        self.pairs, self.pair_ptr = env.select_pairs(self.E1, self.D1, self.tol, dense,
+                                                     self.bound, self.bound_step, self.ends)
 
     def second_pass(self, t_start, X) -> None:
         """Refine the chosen blocks of this chunk (blocks in time order)."""
