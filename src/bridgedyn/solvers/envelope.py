@@ -196,28 +196,32 @@ def select_pairs(E1, D1, tol, dense, thr, tie_step, ends):
     (``ends``) no later than ``tie_step`` (n_rows, 2): a block after it can at best tie at a
     later step (a row that is zero throughout refines one block, not all of them). The
     ``dense`` rows (evaluated at every step) have none. Returns (pairs (p, 2), ptr
-    (n_b + 1))."""
+    (n_b + 1)): one sweep of the bounds marks the pairs, a second lists them."""
     n_b, n_rows = D1.shape
-    count = np.zeros(n_b + 1, dtype=np.int64)
+    mark = np.zeros((n_b, n_rows), dtype=np.uint8)
+    ptr = np.zeros(n_b + 1, dtype=np.int64)
     for b in range(n_b):
+        n = 0
         for r in range(n_rows):
             if not dense[r]:
-                for s in range(2):
-                    if _may_win(E1, D1, tol, b, r, s, thr[r, s], ends[b], tie_step[r, s]):
-                        count[b + 1] += 1
+                m0 = _may_win(E1, D1, tol, b, r, 0, thr[r, 0], ends[b], tie_step[r, 0])
+                m1 = _may_win(E1, D1, tol, b, r, 1, thr[r, 1], ends[b], tie_step[r, 1])
+                mark[b, r] = m0 + 2 * m1
+                n += m0 + m1
+        ptr[b + 1] = ptr[b] + n
+    pairs = np.empty((ptr[n_b], 2), dtype=np.int64)
+    p = 0
     for b in range(n_b):
-        count[b + 1] += count[b]
-    pairs = np.empty((count[n_b], 2), dtype=np.int64)
-    fill = count[:n_b].copy()
-    for b in range(n_b):
-        for r in range(n_rows):
-            if not dense[r]:
-                for s in range(2):
-                    if _may_win(E1, D1, tol, b, r, s, thr[r, s], ends[b], tie_step[r, s]):
-                        pairs[fill[b], 0] = r
-                        pairs[fill[b], 1] = s
-                        fill[b] += 1
-    return pairs, count
+        if ptr[b + 1] > ptr[b]:
+            for r in range(n_rows):
+                k = mark[b, r]
+                if k & 1:
+                    pairs[p, 0], pairs[p, 1] = r, 0
+                    p += 1
+                if k & 2:
+                    pairs[p, 0], pairs[p, 1] = r, 1
+                    p += 1
+    return pairs, ptr
 
 
 @nb.njit(cache=True, fastmath=FAST)
