@@ -180,10 +180,7 @@ def _may_win(E1, D1, tol, b, r, s, thr, start, tie_step):
     below), or tie it at a step no later than ``tie_step``, the first known to attain it (a
     tie goes to the first step)."""
     e0, e1 = E1[b, r], E1[b + 1, r]
-    if s == 0:
-        ub = max(e0, e1) + D1[b, r] + tol[r]
-    else:
-        ub = -(min(e0, e1) - D1[b, r] - tol[r])
+    ub = max(e0, e1) + D1[b, r] + tol[r] if s == 0 else -(min(e0, e1) - D1[b, r] - tol[r])
     return ub > thr or (ub == thr and start <= tie_step)
 
 
@@ -263,8 +260,8 @@ def _residual(X, a, b, out):
 
 
 @nb.njit(cache=True, fastmath=FAST)
-def refine_block(X, t0, owned, levels, pairs, A, B, live, tail, y0, y1, bound, tol, best,
-                 step, comp, comp_val):
+def refine_block(X, t0, owned, levels, pairs, A, absA, B, live, tail, y0, y1, bound, tol,
+                 best, step, comp, comp_val):
     """Branch and bound over one block X (n + 1, nc) of steps ``t0 ..`` (module notes).
 
     pairs (p, 2): (row, sense 0 = max / 1 = min) to refine; y0, y1: every row's value at
@@ -287,9 +284,10 @@ def refine_block(X, t0, owned, levels, pairs, A, B, live, tail, y0, y1, bound, t
     have = np.zeros(max(res_off[n_lev], 1), dtype=np.bool_)
     rho_of = np.empty(max(res_off[n_lev], 1))            # |c| · residual, of the row
     rho_gen = np.zeros(max(res_off[n_lev], 1), dtype=np.int64)
-    c = np.empty(nc)
-    ac = np.empty(nc)
-    cc = np.empty(nc)
+    plain = nc == A.shape[1]
+    cbuf = np.empty(0 if plain else nc)
+    acbuf = np.empty(0 if plain else nc)
+    c, ac = A[0], absA[0]
     yv = np.empty(n + 1)
     seen = np.zeros(n + 1, dtype=np.int64)
     cap = 8 * n_lev * MAX_CHILDREN
@@ -306,9 +304,13 @@ def refine_block(X, t0, owned, levels, pairs, A, B, live, tail, y0, y1, bound, t
         r, s = pairs[p, 0], pairs[p, 1]
         sense = 1.0 if s == 0 else -1.0
         if r != r_prev:             # yv: the row's values (unsigned), kept for its other sense
-            _coefficients(r, 1.0, A, B, live, tail, c)
-            for j in range(nc):
-                ac[j] = abs(c[j])
+            if plain:
+                c, ac = A[r], absA[r]
+            else:
+                _coefficients(r, 1.0, A, B, live, tail, cbuf)
+                for j in range(nc):
+                    acbuf[j] = abs(cbuf[j])
+                c, ac = cbuf, acbuf
             gen += 1
             yv[0] = y0[r]
             seen[0] = gen
@@ -387,12 +389,15 @@ def refine_block(X, t0, owned, levels, pairs, A, B, live, tail, y0, y1, bound, t
             cr = comp[r]
             if cr == r:
                 comp_val[r, s] = sense * bb_v
+            elif plain:
+                comp_val[r, s] = _dot(A[cr], X, bb_t)
             else:
+                cc = np.empty(nc)
                 _coefficients(cr, 1.0, A, B, live, tail, cc)
                 comp_val[r, s] = _dot(cc, X, bb_t)
 
 
-def refine_chunk(X, t_start, ends, b_first, b_stop, pair_ptr, pairs, levels, A, B, lag,
+def refine_chunk(X, t_start, ends, b_first, b_stop, pair_ptr, pairs, levels, A, absA, B, lag,
                  live_ptr, live, z_ptr, Z, E, tail, E1, bound, tol, best, step, comp,
                  comp_val):
     """:func:`refine_block` on every block b_first .. b_stop − 1 of the chunk X (rows from
@@ -409,12 +414,12 @@ def refine_chunk(X, t_start, ends, b_first, b_stop, pair_ptr, pairs, levels, A, 
     n_pairs = pair_ptr[b_stop] - pair_ptr[b_first]
     if threads > 1 and n_pairs > 1 and n_pairs * X.shape[1] >= PARALLEL_MIN_PAIR_COLUMNS:
         _refine_chunk_parallel(X, t_start, ends, b_first, b_stop, pair_ptr, pairs, levels, A,
-                               B, lag, live_ptr, live, z_ptr, Z, E, tail, E1, bound, tol, best,
-                               step, comp, comp_val, threads)
+                               absA, B, lag, live_ptr, live, z_ptr, Z, E, tail, E1, bound, tol,
+                               best, step, comp, comp_val, threads)
     else:
-        _refine_chunk_serial(X, t_start, ends, b_first, b_stop, pair_ptr, pairs, levels, A, B,
-                             lag, live_ptr, live, z_ptr, Z, E, tail, E1, bound, tol, best,
-                             step, comp, comp_val)
+        _refine_chunk_serial(X, t_start, ends, b_first, b_stop, pair_ptr, pairs, levels, A,
+                             absA, B, lag, live_ptr, live, z_ptr, Z, E, tail, E1, bound, tol,
+                             best, step, comp, comp_val)
 
 
 @nb.njit(cache=True)
@@ -431,8 +436,8 @@ def _lag_state(X, a, n, Z, base, nl, E, Xb):
 
 
 @nb.njit(cache=True, inline="always")
-def _refine_one(X, t_start, ends, b, q0, q1, pairs, levels, A, B, lag, live_ptr, live, z_ptr, Z,
-                E, tail, E1, bound, tol, best, step, comp, comp_val):
+def _refine_one(X, t_start, ends, b, q0, q1, pairs, levels, A, absA, B, lag, live_ptr, live,
+                z_ptr, Z, E, tail, E1, bound, tol, best, step, comp, comp_val):
     """:func:`refine_block` on block b of the chunk for the pairs q0 .. q1 − 1 (its state
     built here: the chunk's rows, with the lag columns if ``lag``)."""
     m = X.shape[1]
@@ -442,24 +447,24 @@ def _refine_one(X, t_start, ends, b, q0, q1, pairs, levels, A, B, lag, live_ptr,
         lo, hi = live_ptr[b], live_ptr[b + 1]
         Xb = np.empty((n + 1, m + hi - lo + 1))
         _lag_state(X, a, n, Z, z_ptr[b], hi - lo, E, Xb)
-        refine_block(Xb, ends[b], owned, levels, pairs[q0:q1], A, B, live[lo:hi], tail[b],
-                     E1[b], E1[b + 1], bound, tol, best, step, comp, comp_val)
+        refine_block(Xb, ends[b], owned, levels, pairs[q0:q1], A, absA, B, live[lo:hi],
+                     tail[b], E1[b], E1[b + 1], bound, tol, best, step, comp, comp_val)
     else:
-        refine_block(X[a:a + n + 1], ends[b], owned, levels, pairs[q0:q1], A, B,
+        refine_block(X[a:a + n + 1], ends[b], owned, levels, pairs[q0:q1], A, absA, B,
                      np.zeros(0, dtype=np.int64), np.zeros(0), E1[b], E1[b + 1], bound, tol,
                      best, step, comp, comp_val)
 
 
 @nb.njit(cache=True)
-def _refine_chunk_serial(X, t_start, ends, b_first, b_stop, pair_ptr, pairs, levels, A, B, lag,
-                         live_ptr, live, z_ptr, Z, E, tail, E1, bound, tol, best, step, comp,
-                         comp_val):
+def _refine_chunk_serial(X, t_start, ends, b_first, b_stop, pair_ptr, pairs, levels, A, absA,
+                         B, lag, live_ptr, live, z_ptr, Z, E, tail, E1, bound, tol, best, step,
+                         comp, comp_val):
     """:func:`refine_chunk` on the calling thread."""
     for b in range(b_first, b_stop):
         if pair_ptr[b + 1] > pair_ptr[b]:
-            _refine_one(X, t_start, ends, b, pair_ptr[b], pair_ptr[b + 1], pairs, levels, A, B,
-                        lag, live_ptr, live, z_ptr, Z, E, tail, E1, bound, tol, best, step,
-                        comp, comp_val)
+            _refine_one(X, t_start, ends, b, pair_ptr[b], pair_ptr[b + 1], pairs, levels, A,
+                        absA, B, lag, live_ptr, live, z_ptr, Z, E, tail, E1, bound, tol, best,
+                        step, comp, comp_val)
 
 
 @nb.njit(cache=True)
@@ -495,9 +500,9 @@ def _first_row_at(pairs, p0, p1, row):
 
 
 @nb.njit(cache=True, parallel=True)
-def _refine_chunk_parallel(X, t_start, ends, b_first, b_stop, pair_ptr, pairs, levels, A, B,
-                           lag, live_ptr, live, z_ptr, Z, E, tail, E1, bound, tol, best, step,
-                           comp, comp_val, threads):
+def _refine_chunk_parallel(X, t_start, ends, b_first, b_stop, pair_ptr, pairs, levels, A,
+                           absA, B, lag, live_ptr, live, z_ptr, Z, E, tail, E1, bound, tol,
+                           best, step, comp, comp_val, threads):
     """:func:`refine_chunk` on ``threads`` threads (numba's count, passed in as in
     :func:`_chord_residuals_parallel`), the rows shared out (:func:`row_split`). Each
     thread builds the lag states and sub-block residuals of its own blocks (one parallel
@@ -508,5 +513,6 @@ def _refine_chunk_parallel(X, t_start, ends, b_first, b_stop, pair_ptr, pairs, l
             q0 = _first_row_at(pairs, pair_ptr[b], pair_ptr[b + 1], split[k])
             q1 = _first_row_at(pairs, q0, pair_ptr[b + 1], split[k + 1])
             if q1 > q0:
-                _refine_one(X, t_start, ends, b, q0, q1, pairs, levels, A, B, lag, live_ptr,
-                            live, z_ptr, Z, E, tail, E1, bound, tol, best, step, comp, comp_val)
+                _refine_one(X, t_start, ends, b, q0, q1, pairs, levels, A, absA, B, lag,
+                            live_ptr, live, z_ptr, Z, E, tail, E1, bound, tol, best, step, comp,
+                            comp_val)

@@ -610,7 +610,7 @@ class _Search:
             lag = (i0, i0, i0, f0, 0.0, np.zeros((1, 0)))
             B = np.zeros((0, 0))
         env.refine_chunk(np.ascontiguousarray(X), t_start, self.ends, bi0, bi1, self.pair_ptr,
-                         self.pairs, self.levels, maps.A, B, self.lag, *lag, self.E1,
+                         self.pairs, self.levels, maps.A, maps.absA, B, self.lag, *lag, self.E1,
                          self.bound, self.tol, self.best, self.step, self.comp, self.comp_val)
 
     def result(self) -> tuple[np.ndarray, np.ndarray, Extremes]:
