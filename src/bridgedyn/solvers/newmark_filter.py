@@ -66,31 +66,62 @@ class NewmarkFilter:
         self.n = n
 
     def run(self, f: np.ndarray, u0: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """u, v, a (n, n_t) under the load f (n, n_t), from u0 at rest (v0 = 0)."""
+        """u, v, a (n, n_t) under the load f (n, n_t), from u0 at rest (v0 = 0).
+
+        The load terms and the equation of motion's residual are formed in work arrays
+        kept between runs of the same length (an iteration's runs: one each), with the same
+        products as fresh arrays would give (the same bits), but without touching new
+        memory every run; u, v and a are new arrays."""
         f = np.asarray(f, dtype=float)
-        z0 = np.concatenate([np.asarray(u0, dtype=float), np.zeros(self.n)])
-        w = self.B0 @ f[:, :-1] + self.B1 @ f[:, 1:]                   # (2n, n_t - 1)
+        n, n_t = self.n, f.shape[1]
+        z0 = np.concatenate([np.asarray(u0, dtype=float), np.zeros(n)])
+        w, w1, r, r1 = self._work(n_t)
+        np.matmul(self.B0, f[:, :-1], out=w)                          # (2n, n_t - 1)
+        np.matmul(self.B1, f[:, 1:], out=w1)
+        np.add(w, w1, out=w)
         Z = _recurrence(self.A, w, z0)
-        u, v = Z[:self.n], Z[self.n:]
-        a = self._Minv @ (f - self.C @ v - self.K @ u)
+        u, v = Z[:n], Z[n:]
+        np.matmul(self.C, v, out=r)                                    # f - C v - K u
+        np.subtract(f, r, out=r)
+        np.matmul(self.K, u, out=r1)
+        np.subtract(r, r1, out=r)
+        a = self._Minv @ r
         return u, v, a
+
+    def _work(self, n_t: int) -> tuple[np.ndarray, ...]:
+        """The work arrays of a run of ``n_t`` steps (kept for the last length asked)."""
+        held = self.__dict__.get("_held")
+        if held is None or held[0] != n_t:
+            m = 2 * self.n
+            held = (n_t, np.empty((m, n_t - 1)), np.empty((m, n_t - 1)),
+                    np.empty((self.n, n_t)), np.empty((self.n, n_t)))
+            self._held = held
+        return held[1:]
 
 
 @numba.njit(cache=True)
 def _recurrence(A: np.ndarray, w: np.ndarray, z0: np.ndarray) -> np.ndarray:
     """``z_{k+1} = A z_k + w_k`` from z0; w (2n, n_t - 1), returns z (2n, n_t), the rows
-    ready to use (no transposed copy)."""
+    ready to use (no transposed copy).
+
+    Each entry is summed as ``w_ik + A_i0 z_0 + A_i1 z_1 + ...`` in that order (the bits of
+    the plain row-by-row loop); the loop over the rows i is innermost, along a row of Aᵀ,
+    so that it runs on vector registers."""
     m, n_t = A.shape[0], w.shape[1] + 1
+    AT = np.ascontiguousarray(A.T)
     Z = np.empty((m, n_t))
     z = z0.copy()
     nxt = np.empty(m)
-    Z[:, 0] = z
+    for i in range(m):
+        Z[i, 0] = z[i]
     for k in range(n_t - 1):
         for i in range(m):
-            acc = w[i, k]
-            for j in range(m):
-                acc += A[i, j] * z[j]
-            nxt[i] = acc
-        z[:] = nxt
-        Z[:, k + 1] = nxt
+            nxt[i] = w[i, k]
+        for j in range(m):
+            zj = z[j]
+            for i in range(m):
+                nxt[i] += AT[j, i] * zj
+        for i in range(m):
+            z[i] = nxt[i]
+            Z[i, k + 1] = nxt[i]
     return Z
