@@ -118,3 +118,24 @@ def test_vectorised_matches_single():
         np.testing.assert_array_equal(
             k[i], el.local_stiffness(L[i], 3e7, 1.2e7, 1.0, 0.1, 0.2, 0.3,
                                      shear_area_vertical=[0, 0.5, 0.7][i]))
+
+
+def test_shape_nonzeros_are_the_hermite_values_at_midspan_and_the_rest_of_n_is_zero():
+    """At ξ = ½ the Hermite cubics are n1 = n3 = ½, n2 = −n4 = L/8 and their slopes
+    d1 = −d3 = −1.5/L, d2 = d4 = −¼ (closed form, 1e-15); shape_nonzeros gives the entries
+    SHAPE_ENTRIES names, shape_matrix holds exactly those (tolerance 0) and zeros elsewhere."""
+    L = 3.0
+    v = el.shape_nonzeros(np.array([0.5 * L, 0.2 * L]), L)
+    N = el.shape_matrix(np.array([0.5 * L, 0.2 * L]), L)
+    at = {(r, c): v[m] for m, (r, c, _, _) in enumerate(el.SHAPE_ENTRIES)}
+    expect = {(1, el.V1): 0.5, (1, el.TZ1): L / 8, (1, el.V2): 0.5, (1, el.TZ2): -L / 8,
+              (2, el.TY1): -L / 8, (2, el.TY2): L / 8, (5, el.V1): -1.5 / L,
+              (5, el.TZ1): -0.25, (5, el.V2): 1.5 / L, (5, el.TZ2): -0.25,
+              (4, el.W1): 1.5 / L, (4, el.W2): -1.5 / L, (0, el.U1): 0.5, (3, el.TX2): 0.5}
+    for key, value in expect.items():
+        assert at[key][0] == pytest.approx(value, abs=1e-15)
+    mask = np.zeros((6, 12), dtype=bool)
+    for (r, c), x in at.items():
+        mask[r, c] = True
+        assert np.array_equal(N[:, r, c], x)
+    assert not np.any(N[:, ~mask])

@@ -151,17 +151,20 @@ class Alignment:
 
         e_y = e_Z × e_x normalised and e_z = e_x × e_y, the cross products written out
         component by component (the same operations as ``np.cross``, at a fraction of its
-        cost for the tens of thousands of stations of a run)."""
+        cost for the tens of thousands of stations of a run), on contiguous components
+        (the same numbers as on the frame's strided columns, at half the cost)."""
         th = self.plan_heading(station)
+        c, sn, g = np.cos(th), np.sin(th), self.grade
+        norm = np.sqrt(c * c + sn * sn + g * g)
+        x0, x1, x2 = c / norm, sn / norm, g / norm
+        norm = np.sqrt(x1 * x1 + x0 * x0)            # |(−x1, x0, 0)|
+        y0, y1 = -x1 / norm, x0 / norm
         out = np.empty((th.size, 3, 3))
-        ex, ey, ez = out[:, 0], out[:, 1], out[:, 2]
-        ex[:, 0], ex[:, 1], ex[:, 2] = np.cos(th), np.sin(th), self.grade
-        ex /= np.sqrt(ex[:, 0] * ex[:, 0] + ex[:, 1] * ex[:, 1] + ex[:, 2] * ex[:, 2])[:, None]
-        ey[:, 0], ey[:, 1], ey[:, 2] = -ex[:, 1], ex[:, 0], 0.0
-        ey /= np.sqrt(ey[:, 0] * ey[:, 0] + ey[:, 1] * ey[:, 1])[:, None]
-        ez[:, 0] = -(ex[:, 2] * ey[:, 1])
-        ez[:, 1] = ex[:, 2] * ey[:, 0]
-        ez[:, 2] = ex[:, 0] * ey[:, 1] - ex[:, 1] * ey[:, 0]
+        out[:, 0, 0], out[:, 0, 1], out[:, 0, 2] = x0, x1, x2
+        out[:, 1, 0], out[:, 1, 1], out[:, 1, 2] = y0, y1, 0.0
+        out[:, 2, 0] = -(x2 * y1)
+        out[:, 2, 1] = x2 * y0
+        out[:, 2, 2] = x0 * y1 - x1 * y0
         return out
 
     def superelevation_angle(self, station) -> np.ndarray:

@@ -247,6 +247,52 @@ def to_global(k_local, R) -> np.ndarray:
     return out.reshape(k_local.shape)
 
 
+#: The entries of the shape matrix that can be non-zero, row by row and column by column
+#: within a row: (row, column, term of :func:`_shape_terms`, sign).
+SHAPE_ENTRIES = (
+    (0, U1, 0, 1.0), (0, U2, 1, 1.0),
+    (1, V1, 2, 1.0), (1, TZ1, 3, 1.0), (1, V2, 4, 1.0), (1, TZ2, 5, 1.0),
+    (2, W1, 2, 1.0), (2, TY1, 3, -1.0), (2, W2, 4, 1.0), (2, TY2, 5, -1.0),
+    (3, TX1, 0, 1.0), (3, TX2, 1, 1.0),
+    (4, W1, 6, -1.0), (4, TY1, 7, 1.0), (4, W2, 8, -1.0), (4, TY2, 9, 1.0),
+    (5, V1, 6, 1.0), (5, TZ1, 7, 1.0), (5, V2, 8, 1.0), (5, TZ2, 9, 1.0),
+)
+
+
+def _shape_terms(xi: np.ndarray, L: float) -> tuple[np.ndarray, ...]:
+    """The distinct functions of the shape matrix at ξ = s / L: linear (1 − ξ, ξ), the
+    Hermite cubics n1..n4 and their slopes d1..d4."""
+    n1, n2 = 1 - 3 * xi**2 + 2 * xi**3, L * (xi - 2 * xi**2 + xi**3)
+    n3, n4 = 3 * xi**2 - 2 * xi**3, L * (-(xi**2) + xi**3)
+    d1, d2 = (-6 * xi + 6 * xi**2) / L, 1 - 4 * xi + 3 * xi**2
+    d3, d4 = (6 * xi - 6 * xi**2) / L, -2 * xi + 3 * xi**2
+    return 1 - xi, xi, n1, n2, n3, n4, d1, d2, d3, d4
+
+
+def shape_nonzeros(s, length) -> np.ndarray:
+    """The entries of :func:`shape_matrix` that can be non-zero (:data:`SHAPE_ENTRIES`),
+    (n_entries, n_s): the same numbers without the (n_s, 6, 12) array of mostly zeros.
+
+    Parameters
+    ----------
+    s : ndarray (n_s,)
+        Distance from node i along the element [m], 0 <= s <= L.
+    length : float
+        Element length L [m].
+    """
+    L = float(length)
+    if not L > 0:
+        raise InputError("length", length, "element length must be > 0")
+    s_arr = np.asarray(s, dtype=float)
+    if np.any((s_arr < -1e-9 * L) | (s_arr > L * (1 + 1e-9))):
+        raise InputError("s", s, f"must lie on the element, 0 <= s <= {L}")
+    terms = _shape_terms(np.atleast_1d(np.clip(s_arr / L, 0.0, 1.0)), L)
+    out = np.empty((len(SHAPE_ENTRIES), terms[0].size))
+    for m, (_, _, term, sign) in enumerate(SHAPE_ENTRIES):
+        out[m] = terms[term] if sign > 0 else -terms[term]
+    return out
+
+
 def shape_matrix(s, length) -> np.ndarray:
     """Interpolation of the local displacement field from the end DOFs.
 
@@ -265,22 +311,8 @@ def shape_matrix(s, length) -> np.ndarray:
         transpose maps a point force/moment (local axes) to consistent nodal
         loads.
     """
-    L = float(length)
-    if not L > 0:
-        raise InputError("length", length, "element length must be > 0")
-    s_arr = np.asarray(s, dtype=float)
-    if np.any((s_arr < -1e-9 * L) | (s_arr > L * (1 + 1e-9))):
-        raise InputError("s", s, f"must lie on the element, 0 <= s <= {L}")
-    xi = np.atleast_1d(np.clip(s_arr / L, 0.0, 1.0))
-    n1, n2 = 1 - 3 * xi**2 + 2 * xi**3, L * (xi - 2 * xi**2 + xi**3)
-    n3, n4 = 3 * xi**2 - 2 * xi**3, L * (-(xi**2) + xi**3)
-    d1, d2 = (-6 * xi + 6 * xi**2) / L, 1 - 4 * xi + 3 * xi**2
-    d3, d4 = (6 * xi - 6 * xi**2) / L, -2 * xi + 3 * xi**2
-    N = np.zeros((*xi.shape, 6, 12))
-    N[:, 0, U1], N[:, 0, U2] = 1 - xi, xi
-    N[:, 3, TX1], N[:, 3, TX2] = 1 - xi, xi
-    N[:, 1, V1], N[:, 1, TZ1], N[:, 1, V2], N[:, 1, TZ2] = n1, n2, n3, n4
-    N[:, 5, V1], N[:, 5, TZ1], N[:, 5, V2], N[:, 5, TZ2] = d1, d2, d3, d4
-    N[:, 2, W1], N[:, 2, TY1], N[:, 2, W2], N[:, 2, TY2] = n1, -n2, n3, -n4
-    N[:, 4, W1], N[:, 4, TY1], N[:, 4, W2], N[:, 4, TY2] = -d1, d2, -d3, d4
-    return N[0] if s_arr.ndim == 0 else N
+    values = shape_nonzeros(s, length)
+    N = np.zeros((values.shape[1], 6, 12))
+    for m, (r, c, _, _) in enumerate(SHAPE_ENTRIES):
+        N[:, r, c] = values[m]
+    return N[0] if np.ndim(s) == 0 else N

@@ -44,7 +44,7 @@ def node_weights(on: np.ndarray, idx: np.ndarray, Tb: np.ndarray, R: np.ndarray,
 
 
 @numba.njit(cache=True)
-def consistent_weights(on: np.ndarray, j: np.ndarray, N: np.ndarray, L: np.ndarray,
+def consistent_weights(on: np.ndarray, j: np.ndarray, V: np.ndarray, L: np.ndarray,
                        nz_r: np.ndarray, nz_i: np.ndarray, E: np.ndarray, lam: np.ndarray,
                        R: np.ndarray, W: np.ndarray) -> None:
     """Weights of a "consistent" load, ``E Nᵀ diag(λ Rᵀ, λ Rᵀ)``, into the steps ``on`` of W.
@@ -55,13 +55,14 @@ def consistent_weights(on: np.ndarray, j: np.ndarray, N: np.ndarray, L: np.ndarr
         The steps computed (the others of W are left as they are: zero).
     j : int64 (m,)
         Deck element (row of ``E`` and ``lam``) under each of those steps.
-    N : float64 (m, 6, 12)
-        The shape functions of a unit-length element at each step's ``a / L``.
+    V : float64 (n_nz, m)
+        The entries of the shape matrix N that can be non-zero, of a unit-length element
+        at each step's ``a / L`` (:func:`bridgedyn.bridge.element.shape_nonzeros`).
     L : float64 (m,)
         Length of the element under each step [m]: N's entries where a rotation drives a
         translation are scaled by L, where a translation drives a rotation by 1 / L.
     nz_r, nz_i : int64 (n_nz,)
-        Rows and columns of the entries of N that can be non-zero.
+        Row and column in N of each entry of V.
     E : float64 (n_el, 12, k_all)
         ``(Tbᵀ Λᵀ)ᵀ`` of each element: local consistent loads -> free DOFs (free DOFs last:
         the inner loops run along contiguous memory).
@@ -94,7 +95,7 @@ def consistent_weights(on: np.ndarray, j: np.ndarray, N: np.ndarray, L: np.ndarr
         EN[:, :] = 0.0
         for m in range(n_nz):
             r, i = nz_r[m], nz_i[m]
-            v = N[s, r, i]
+            v = V[m, s]
             if kind[m] == 1:
                 v = v * L[s]
             elif kind[m] == 2:

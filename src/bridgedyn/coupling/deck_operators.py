@@ -24,7 +24,7 @@ from typing import Literal
 import numpy as np
 import scipy.sparse as sp
 
-from bridgedyn.bridge.element import shape_matrix, transformation
+from bridgedyn.bridge.element import SHAPE_ENTRIES, shape_nonzeros, transformation
 from bridgedyn.bridge.frame import gravity_end_loads
 from bridgedyn.coupling.deck_kernels import consistent_weights, node_weights, step_products
 from bridgedyn.errors import InputError
@@ -109,8 +109,8 @@ class _Blocks:
     n_cols: np.ndarray
 
 
-#: Entries (row, column) of the shape matrix that can be non-zero.
-_SHAPE_NONZERO = tuple(np.nonzero(shape_matrix(np.array([0.3]), 1.0)[0]))
+#: Rows and columns of the entries of the shape matrix that can be non-zero.
+_SHAPE_NONZERO = tuple(np.array([e[k] for e in SHAPE_ENTRIES], dtype=np.int64) for k in (0, 1))
 
 
 class DeckOperators:
@@ -271,7 +271,7 @@ class DeckOperators:
             # free = Tbᵀ Λᵀ Nᵀ diag(λ Rᵀ, λ Rᵀ) g   (N: the element's shape functions)
             L = b.frame.lengths[b.deck_elements[j]]
             W = np.zeros((s.size, k, 6))
-            consistent_weights(on, j, shape_matrix(a / L, 1.0), L, *_SHAPE_NONZERO,
+            consistent_weights(on, j, shape_nonzeros(a / L, 1.0), L, *_SHAPE_NONZERO,
                                self._element_loads, self._element_rotations, R, W)
         else:
             raise InputError("load_mode", mode, "'node' or 'consistent' (or 'wheels' for a run)")
