@@ -274,10 +274,12 @@ class ModalSuperposition:
             else (rows, cols, True)
         E = np.zeros((self.n, small.size))
         E[small, np.arange(small.size)] = 1.0
-        X = self._k_solve(E)[other]           # K^-1[other, small]
-        Kinv = X.T if transpose else X
-        phi_w = self.phi / self.omega ** 2
-        return Kinv - phi_w[rows] @ self.phi[cols].T
+        X = self._k_solve(E)[other]           # K^-1[other, small], a new array
+        modal = (self.phi / self.omega ** 2)[rows] @ self.phi[cols].T
+        if transpose:
+            return X.T - modal
+        X -= modal                            # in place: the same numbers, one array less
+        return X
 
     # -- the Newmark-compatible driver -------------------------------------------------------
     def run(
