@@ -226,3 +226,21 @@ def test_newmark_recurrence_with_every_mode_equals_direct_newmark():
     scale = np.abs(direct.u).max()
     assert np.abs(modal.u - direct.u).max() < 1e-10 * scale
     assert np.abs(modal.a - direct.a).max() < 1e-10 * np.abs(direct.a).max()
+
+
+@pytest.mark.parametrize("n_rows, n_cols", [(12, 5), (5, 12)])
+def test_residual_flexibility_is_the_inverse_less_the_retained_modes(n_rows, n_cols):
+    """R[rows, cols] = K⁻¹[rows, cols] − Φ_rows Ω⁻² Φ_colsᵀ (its definition, with K⁻¹ from a
+    dense inverse: 1e-12 of K⁻¹'s largest entry), solved on either side (fewer columns or
+    fewer rows) and computed in place, C-ordered either way."""
+    K, M = _random_system()
+    n = K.shape[0]
+    md = modal(K, M, 8)
+    ms = ModalSuperposition(K, M, md, 0.02, 1e-3)
+    rng = np.random.default_rng(5)
+    rows, cols = rng.choice(n, n_rows, replace=False), rng.choice(n, n_cols, replace=False)
+    Kinv = np.linalg.inv(K.toarray())
+    ref = Kinv[np.ix_(rows, cols)] - (md.phi[rows] / md.omega ** 2) @ md.phi[cols].T
+    R = ms.residual_flexibility(rows, cols)
+    assert R.flags.c_contiguous
+    assert np.abs(R - ref).max() < 1e-12 * np.abs(Kinv).max()
