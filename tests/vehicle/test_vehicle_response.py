@@ -172,3 +172,22 @@ def test_bad_road_shape_is_an_input_error():
         rigid_deck_response(truck, np.zeros((6, 100)), 0.0)
     with pytest.raises(InputError, match="wheel_positions"):
         rigid_deck_response(truck, np.zeros((6, 100)), 0.01, wheel_positions=np.zeros(100))
+
+
+def test_contact_forces_with_the_static_loads_given_are_the_same():
+    """contact_forces with the static wheel loads passed in (a run solves them once) is
+    contact_forces solving them itself, bit for bit; at rest on a flat road they are the
+    static loads, which sum to the weight (1e-12)."""
+    from bridgedyn.vehicle import contact_forces, library
+
+    v = library.get("3C")
+    rng = np.random.default_rng(2)
+    n_w, n_t = v.n_wheels, 50
+    u, vel = rng.standard_normal((v.n_dof, n_t)) * 1e-3, rng.standard_normal((v.n_dof, n_t))
+    road, rate = rng.standard_normal((n_w, n_t)) * 1e-3, rng.standard_normal((n_w, n_t))
+    static = v.static_wheel_loads()
+    assert np.array_equal(contact_forces(v, u, vel, road, rate, static),
+                          contact_forces(v, u, vel, road, rate))
+    z = np.zeros((n_w, n_t))
+    rest = contact_forces(v, np.zeros((v.n_dof, n_t)), np.zeros((v.n_dof, n_t)), z, z, static)
+    assert abs(rest[:, 0].sum() - v.weight) < 1e-12 * v.weight

@@ -36,6 +36,8 @@ class VehicleFilter:
         self.body_load = None if path is None else braking_body_load(vehicle, path)
         self.K_r, self.C_r = vehicle.road_input_matrices()
         self._filter = NewmarkFilter(*vehicle.matrices(), self.dt)
+        #: The static wheel loads [kN], solved once for every iteration's response.
+        self.static_loads = vehicle.static_wheel_loads()
         self.usable = self._filter.usable
         self._last: tuple | None = None
 
@@ -65,9 +67,9 @@ class VehicleFilter:
             f, f0 = f + fb, f0 + fb[:, 0]
         u0 = np.linalg.solve(self._filter.K, f0)
         u, v, a = self._filter.run(f, u0)
-        forces = contact_forces(self.vehicle, u, v, road, rate)
+        forces = contact_forces(self.vehicle, u, v, road, rate, self.static_loads)
         t = np.arange(f.shape[1]) * self.dt
         lift = detect_lift_off(forces, t, wheel_positions)
         return VehicleResponse(t=t, u=u, v=v, a=a, contact_forces=forces,
-                               static_wheel_loads=self.vehicle.static_wheel_loads(),
+                               static_wheel_loads=self.static_loads.copy(),
                                lift_off=lift, warnings=lift.warnings())

@@ -336,7 +336,8 @@ class ModalSuperposition:
         F.sort_indices()
         if F.shape[0] != self.n:
             raise InputError("force", F.shape, f"the load must have {self.n} rows, one per DOF")
-        S = np.flatnonzero(np.diff(sp.csr_matrix(F).indptr))
+        # The loaded DOFs: the rows holding an entry (without converting F to rows).
+        S = np.flatnonzero(np.bincount(F.indices, minlength=self.n))
         maps = self._output_maps(recorder, S)
         return RecordedTransient(self, F, S, recorder, maps).run()
 

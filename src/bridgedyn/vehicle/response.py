@@ -130,7 +130,8 @@ class VehicleResponse:
 
 
 def contact_forces(vehicle: RoadVehicle, u: np.ndarray, v: np.ndarray, road: np.ndarray,
-                   road_rate: np.ndarray) -> np.ndarray:
+                   road_rate: np.ndarray, static_loads: np.ndarray | None = None
+                   ) -> np.ndarray:
     """Static plus dynamic contact forces [kN], compression positive, shape (n_wheels, n_t).
 
     Parameters
@@ -140,12 +141,16 @@ def contact_forces(vehicle: RoadVehicle, u: np.ndarray, v: np.ndarray, road: np.
         Displacement [m] from static equilibrium and velocity [m/s].
     road, road_rate : ndarray, shape (n_wheels, n_t)
         Road elevation under each wheel [m] and its rate [m/s].
+    static_loads : ndarray, shape (n_wheels,), optional
+        ``vehicle.static_wheel_loads()`` when the caller has them [kN] (a run's every
+        iteration: solved once).
     """
+    static = vehicle.static_wheel_loads() if static_loads is None else static_loads
     dofs = vehicle.wheel_dof
     k = vehicle.tyre_stiffness[:, None]
     c = vehicle.tyre_damping[:, None]
     dynamic = k * (road - u[dofs]) + c * (road_rate - v[dofs])
-    return vehicle.static_wheel_loads()[:, None] + dynamic
+    return static[:, None] + dynamic
 
 
 def _wheel_array(name: str, value, shape: tuple[int, int]) -> np.ndarray:
