@@ -99,6 +99,12 @@ def _blockdiag_rt(R: np.ndarray) -> np.ndarray:
     return out
 
 
+def _present(span: np.ndarray) -> np.ndarray:
+    """The spans (small non-negative ints) present in ``span``, ascending: ``np.unique``'s
+    answer by counting instead of sorting tens of thousands of stations."""
+    return np.flatnonzero(np.bincount(span)) if span.size else span
+
+
 @dataclass(frozen=True)
 class _Blocks:
     """Free DOFs reached from rows of full DOFs: ``cols`` (m, k) padded with DOF 0,
@@ -206,7 +212,7 @@ class DeckOperators:
         span = self._span_of(s)
         out = np.empty(s.size, dtype=int)
         tol = 1e-9 * b.deck_length
-        for k in np.unique(span):
+        for k in _present(span):
             cand = np.flatnonzero(b.deck_node_span == k)
             end = np.flatnonzero(np.isclose(b.deck_stations, b.spans[k][1], atol=tol))[:1]
             cand = np.union1d(cand, end)
@@ -230,7 +236,7 @@ class DeckOperators:
         el_span = self._span_of(st.mean(axis=1))
         span = self._span_of(s)
         j = np.empty(s.size, dtype=int)
-        for k in np.unique(span):
+        for k in _present(span):
             in_span = np.flatnonzero(el_span == k)
             sel = span == k
             j[sel] = in_span[np.clip(np.searchsorted(st[in_span, 0], s[sel], side="right") - 1,
