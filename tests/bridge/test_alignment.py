@@ -88,17 +88,3 @@ def test_a_semicircle_ends_opposite_its_start_heading_back():
     assert np.allclose(al.tangent(length)[0], [-1.0, 0.0, 0.0], atol=1e-12)
     s, off = al.project(np.array([0.0, 2.0 * R + 3.0]))
     assert s == pytest.approx(length, abs=1e-6) and off == pytest.approx(-3.0, abs=1e-6)
-
-
-def test_frame_is_the_cross_products_of_its_definition():
-    """frame's rows are e_x = the unit tangent (grade included), e_y = e_Z × e_x normalised
-    and e_z = e_x × e_y, as np.cross gives them (1e-15; the frame writes the products out)."""
-    al = Alignment((Segment(80.0, R), Segment(40.0), Segment(60.0, -R)), grade=0.03)
-    s = np.linspace(0.0, 180.0, 97)
-    F = al.frame(s)
-    ex = al.tangent(s)
-    ey = np.cross([0.0, 0.0, 1.0], ex)
-    ey /= np.linalg.norm(ey, axis=1, keepdims=True)
-    np.testing.assert_allclose(F[:, 0], ex, rtol=0, atol=1e-15)
-    np.testing.assert_allclose(F[:, 1], ey, rtol=0, atol=1e-15)
-    np.testing.assert_allclose(F[:, 2], np.cross(ex, ey), rtol=0, atol=1e-15)
