@@ -27,10 +27,10 @@ def test_recurrence_equals_row_by_row_sums():
     assert np.array_equal(_recurrence(A, w, z0), ref)
 
 
-def test_kept_work_arrays_leave_runs_independent():
-    """A run of the filter gives the same arrays whether it is the first or follows others
-    of the same or another length (its work arrays are kept between runs), and the arrays
-    it returns are not overwritten by the next run (tolerance 0)."""
+def test_run_is_the_plain_expressions():
+    """The run's in-place sums give the numbers of the plain expressions
+    ``w = B0 f_k + B1 f_k+1`` and ``a = M⁻¹ (f − C v − K u)`` (tolerance 0), and a run
+    does not change the arrays an earlier run returned."""
     from bridgedyn.vehicle import library
 
     M, C, K = library.get("3C").matrices()
@@ -38,12 +38,12 @@ def test_kept_work_arrays_leave_runs_independent():
     n = M.shape[0]
     f1, f2 = rng.standard_normal((n, 500)), rng.standard_normal((n, 500))
     u0 = np.linalg.solve(K, f1[:, 0])
-    fresh = NewmarkFilter(M, C, K, 2e-3).run(f1, u0)
     nf = NewmarkFilter(M, C, K, 2e-3)
-    first = nf.run(f1, u0)
-    kept = [x.copy() for x in first]
+    u, v, a = nf.run(f1, u0)
+    kept = [x.copy() for x in (u, v, a)]
+    w = nf.B0 @ f1[:, :-1] + nf.B1 @ f1[:, 1:]
+    Z = _recurrence(nf.A, w, np.concatenate([u0, np.zeros(n)]))
+    assert np.array_equal(u, Z[:n]) and np.array_equal(v, Z[n:])
+    assert np.array_equal(a, nf._Minv @ (f1 - nf.C @ Z[n:] - nf.K @ Z[:n]))
     nf.run(f2, u0)
-    nf.run(f2[:, :300], u0)
-    again = nf.run(f1, u0)
-    for a, b, c, d in zip(fresh, first, kept, again, strict=True):
-        assert np.array_equal(a, b) and np.array_equal(b, c) and np.array_equal(a, d)
+    assert all(np.array_equal(x, y) for x, y in zip((u, v, a), kept, strict=True))

@@ -68,35 +68,20 @@ class NewmarkFilter:
     def run(self, f: np.ndarray, u0: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """u, v, a (n, n_t) under the load f (n, n_t), from u0 at rest (v0 = 0).
 
-        The load terms and the equation of motion's residual are formed in work arrays
-        kept between runs of the same length (an iteration's runs: one each), with the same
-        products as fresh arrays would give (the same bits), but without touching new
-        memory every run; u, v and a are new arrays."""
+        The sums of the load terms and of the equation of motion's residual are formed in
+        place (the same numbers as the expressions, one temporary array fewer each)."""
         f = np.asarray(f, dtype=float)
-        n, n_t = self.n, f.shape[1]
+        n = self.n
         z0 = np.concatenate([np.asarray(u0, dtype=float), np.zeros(n)])
-        w, w1, r, r1 = self._work(n_t)
-        np.matmul(self.B0, f[:, :-1], out=w)                          # (2n, n_t - 1)
-        np.matmul(self.B1, f[:, 1:], out=w1)
-        np.add(w, w1, out=w)
+        w = self.B0 @ f[:, :-1]                                        # (2n, n_t - 1)
+        w += self.B1 @ f[:, 1:]
         Z = _recurrence(self.A, w, z0)
         u, v = Z[:n], Z[n:]
-        np.matmul(self.C, v, out=r)                                    # f - C v - K u
+        r = self.C @ v                                                 # f - C v - K u
         np.subtract(f, r, out=r)
-        np.matmul(self.K, u, out=r1)
-        np.subtract(r, r1, out=r)
+        r -= self.K @ u
         a = self._Minv @ r
         return u, v, a
-
-    def _work(self, n_t: int) -> tuple[np.ndarray, ...]:
-        """The work arrays of a run of ``n_t`` steps (kept for the last length asked)."""
-        held = self.__dict__.get("_held")
-        if held is None or held[0] != n_t:
-            m = 2 * self.n
-            held = (n_t, np.empty((m, n_t - 1)), np.empty((m, n_t - 1)),
-                    np.empty((self.n, n_t)), np.empty((self.n, n_t)))
-            self._held = held
-        return held[1:]
 
 
 @numba.njit(cache=True)
