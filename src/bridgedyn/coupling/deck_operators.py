@@ -24,7 +24,7 @@ from typing import Literal
 import numpy as np
 import scipy.sparse as sp
 
-from bridgedyn.bridge.element import shape_matrix, transformation
+from bridgedyn.bridge.element import SHAPE_ENTRIES, shape_nonzeros, transformation
 from bridgedyn.bridge.frame import gravity_end_loads
 from bridgedyn.coupling.deck_kernels import consistent_weights, node_weights, step_products
 from bridgedyn.errors import InputError
@@ -99,6 +99,12 @@ def _blockdiag_rt(R: np.ndarray) -> np.ndarray:
     return out
 
 
+def _present(span: np.ndarray) -> np.ndarray:
+    """The spans (small non-negative ints) present in ``span``, ascending: ``np.unique``'s
+    answer by counting instead of sorting tens of thousands of stations."""
+    return np.flatnonzero(np.bincount(span)) if span.size else span
+
+
 @dataclass(frozen=True)
 class _Blocks:
     """Free DOFs reached from rows of full DOFs: ``cols`` (m, k) padded with DOF 0,
@@ -109,8 +115,8 @@ class _Blocks:
     n_cols: np.ndarray
 
 
-#: Entries (row, column) of the shape matrix that can be non-zero.
-_SHAPE_NONZERO = tuple(np.nonzero(shape_matrix(np.array([0.3]), 1.0)[0]))
+#: Rows and columns of the entries of the shape matrix that can be non-zero.
+_SHAPE_NONZERO = tuple(np.array([e[k] for e in SHAPE_ENTRIES], dtype=np.int64) for k in (0, 1))
 
 
 class DeckOperators:
@@ -206,7 +212,7 @@ class DeckOperators:
         span = self._span_of(s)
         out = np.empty(s.size, dtype=int)
         tol = 1e-9 * b.deck_length
-        for k in np.unique(span):
+        for k in _present(span):
             cand = np.flatnonzero(b.deck_node_span == k)
             end = np.flatnonzero(np.isclose(b.deck_stations, b.spans[k][1], atol=tol))[:1]
             cand = np.union1d(cand, end)
@@ -230,7 +236,7 @@ class DeckOperators:
         el_span = self._span_of(st.mean(axis=1))
         span = self._span_of(s)
         j = np.empty(s.size, dtype=int)
-        for k in np.unique(span):
+        for k in _present(span):
             in_span = np.flatnonzero(el_span == k)
             sel = span == k
             j[sel] = in_span[np.clip(np.searchsorted(st[in_span, 0], s[sel], side="right") - 1,
@@ -271,7 +277,7 @@ class DeckOperators:
             # free = Tbᵀ Λᵀ Nᵀ diag(λ Rᵀ, λ Rᵀ) g   (N: the element's shape functions)
             L = b.frame.lengths[b.deck_elements[j]]
             W = np.zeros((s.size, k, 6))
-            consistent_weights(on, j, shape_matrix(a / L, 1.0), L, *_SHAPE_NONZERO,
+            consistent_weights(on, j, shape_nonzeros(a / L, 1.0), L, *_SHAPE_NONZERO,
                                self._element_loads, self._element_rotations, R, W)
         else:
             raise InputError("load_mode", mode, "'node' or 'consistent' (or 'wheels' for a run)")

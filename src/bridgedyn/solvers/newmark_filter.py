@@ -66,31 +66,47 @@ class NewmarkFilter:
         self.n = n
 
     def run(self, f: np.ndarray, u0: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """u, v, a (n, n_t) under the load f (n, n_t), from u0 at rest (v0 = 0)."""
+        """u, v, a (n, n_t) under the load f (n, n_t), from u0 at rest (v0 = 0).
+
+        The sums of the load terms and of the equation of motion's residual are formed in
+        place (the same numbers as the expressions, one temporary array fewer each)."""
         f = np.asarray(f, dtype=float)
-        z0 = np.concatenate([np.asarray(u0, dtype=float), np.zeros(self.n)])
-        w = self.B0 @ f[:, :-1] + self.B1 @ f[:, 1:]                   # (2n, n_t - 1)
+        n = self.n
+        z0 = np.concatenate([np.asarray(u0, dtype=float), np.zeros(n)])
+        w = self.B0 @ f[:, :-1]                                        # (2n, n_t - 1)
+        w += self.B1 @ f[:, 1:]
         Z = _recurrence(self.A, w, z0)
-        u, v = Z[:self.n], Z[self.n:]
-        a = self._Minv @ (f - self.C @ v - self.K @ u)
+        u, v = Z[:n], Z[n:]
+        r = self.C @ v                                                 # f - C v - K u
+        np.subtract(f, r, out=r)
+        r -= self.K @ u
+        a = self._Minv @ r
         return u, v, a
 
 
 @numba.njit(cache=True)
 def _recurrence(A: np.ndarray, w: np.ndarray, z0: np.ndarray) -> np.ndarray:
     """``z_{k+1} = A z_k + w_k`` from z0; w (2n, n_t - 1), returns z (2n, n_t), the rows
-    ready to use (no transposed copy)."""
+    ready to use (no transposed copy).
+
+    Each entry is summed as ``w_ik + A_i0 z_0 + A_i1 z_1 + ...`` in that order (the bits of
+    the plain row-by-row loop); the loop over the rows i is innermost, along a row of Aᵀ,
+    so that it runs on vector registers."""
     m, n_t = A.shape[0], w.shape[1] + 1
+    AT = np.ascontiguousarray(A.T)
     Z = np.empty((m, n_t))
     z = z0.copy()
     nxt = np.empty(m)
-    Z[:, 0] = z
+    for i in range(m):
+        Z[i, 0] = z[i]
     for k in range(n_t - 1):
         for i in range(m):
-            acc = w[i, k]
-            for j in range(m):
-                acc += A[i, j] * z[j]
-            nxt[i] = acc
-        z[:] = nxt
-        Z[:, k + 1] = nxt
+            nxt[i] = w[i, k]
+        for j in range(m):
+            zj = z[j]
+            for i in range(m):
+                nxt[i] += AT[j, i] * zj
+        for i in range(m):
+            z[i] = nxt[i]
+            Z[i, k + 1] = nxt[i]
     return Z
