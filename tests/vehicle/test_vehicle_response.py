@@ -176,7 +176,7 @@ def test_bad_road_shape_is_an_input_error():
 
 def test_contact_forces_with_the_static_loads_given_are_the_same():
     """contact_forces with the static wheel loads passed in (a run solves them once) is
-    contact_forces solving them itself, and its compiled loop the NumPy expression of the
+    contact_forces solving them itself, and its in-place sums the NumPy expression of the
     module docstring, bit for bit; at rest on a flat road they are the static loads, which
     sum to the weight (1e-12)."""
     from bridgedyn.vehicle import contact_forces, library
@@ -189,8 +189,8 @@ def test_contact_forces_with_the_static_loads_given_are_the_same():
     static = v.static_wheel_loads()
     assert np.array_equal(contact_forces(v, u, vel, road, rate, static),
                           contact_forces(v, u, vel, road, rate))
-    # The compiled loop is the NumPy expression P + (k (r − u_w) + c (ṙ − u̇_w)), bit for bit
-    # (and a non-contiguous input, which the loop indexes as it is, gives the same).
+    # The in-place sums are the NumPy expression P + (k (r − u_w) + c (ṙ − u̇_w)), bit for bit
+    # (and a non-contiguous input gives the same).
     k, c, w = v.tyre_stiffness[:, None], v.tyre_damping[:, None], v.wheel_dof
     ref = static[:, None] + (k * (road - u[w]) + c * (rate - vel[w]))
     assert np.array_equal(contact_forces(v, u, vel, road, rate), ref)

@@ -21,7 +21,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numba
 import numpy as np
 
 from bridgedyn.errors import InputError, require_positive
@@ -147,34 +146,17 @@ def contact_forces(vehicle: RoadVehicle, u: np.ndarray, v: np.ndarray, road: np.
         iteration: solved once).
     """
     static = vehicle.static_wheel_loads() if static_loads is None else static_loads
-    args = (np.asarray(static, dtype=float), np.asarray(vehicle.tyre_stiffness, dtype=float),
-            np.asarray(vehicle.tyre_damping, dtype=float),
-            np.asarray(vehicle.wheel_dof, dtype=np.int64), u, v, road, road_rate)
-    # The compiled loop where the arrays are what it indexes (float (n, n_t), consistent
-    # shapes); anything else (other dtypes, 1-D, broadcasting) by NumPy, which checks.
-    if (all(isinstance(a, np.ndarray) and a.dtype == np.float64 and a.ndim == 2
-            for a in args[4:]) and u.shape == v.shape and road.shape == road_rate.shape
-            and u.shape[1] == road.shape[1] and args[3].shape == (road.shape[0],)
-            and args[1].shape == args[2].shape == args[0].shape == (road.shape[0],)
-            and (args[3].size == 0 or 0 <= args[3].min() <= args[3].max() < u.shape[0])):
-        return _contact_forces(*args)
-    dofs = args[3]
-    k, c = args[1][:, None], args[2][:, None]
-    dynamic = k * (road - u[dofs]) + c * (road_rate - v[dofs])
-    return args[0][:, None] + dynamic
-
-
-@numba.njit(cache=True)
-def _contact_forces(static, k, c, dofs, u, v, road, rate):
-    """``P_i + (k_i (r_i − u_w) + c_i (ṙ_i − u̇_w))`` element by element: the same operations
-    in the same order as the NumPy expression, without its six temporary arrays."""
-    n_w, n_t = road.shape
-    out = np.empty((n_w, n_t))
-    for i in range(n_w):
-        d, ki, ci, pi = dofs[i], k[i], c[i], static[i]
-        for t in range(n_t):
-            out[i, t] = pi + (ki * (road[i, t] - u[d, t]) + ci * (rate[i, t] - v[d, t]))
-    return out
+    dofs = vehicle.wheel_dof
+    k = np.asarray(vehicle.tyre_stiffness, dtype=float)[:, None]
+    c = np.asarray(vehicle.tyre_damping, dtype=float)[:, None]
+    # P + (k (r − u) + c (ṙ − u̇)) with two temporaries instead of six (the same operations).
+    forces = np.subtract(road, u[dofs])
+    forces *= k
+    rate = np.subtract(road_rate, v[dofs])
+    rate *= c
+    forces += rate
+    forces += np.asarray(static, dtype=float)[:, None]
+    return forces
 
 
 def _wheel_array(name: str, value, shape: tuple[int, int]) -> np.ndarray:
