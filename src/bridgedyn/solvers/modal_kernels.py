@@ -49,53 +49,155 @@ def thread_blocks(n, n_threads, align):
     return bounds
 
 
-@nb.njit(cache=True, fastmath=FAST)
-def _recurrence_modes(j0, j1, coef, p, phi, indptr, indices, data, state, t0, Q, Qd, Qdd):
-    """:func:`modal_recurrence` of the modes ``j0 .. j1 − 1`` alone (the others untouched)."""
-    p00, p01, p10, p11 = coef[0, j0:j1].copy(), coef[1, j0:j1].copy(), \
-        coef[2, j0:j1].copy(), coef[3, j0:j1].copy()
-    g0q, g0v, g1q, g1v = coef[4, j0:j1].copy(), coef[5, j0:j1].copy(), \
-        coef[6, j0:j1].copy(), coef[7, j0:j1].copy()
-    c2, w2 = coef[8, j0:j1].copy(), coef[9, j0:j1].copy()
-    q, qd, pp = state[0, j0:j1].copy(), state[1, j0:j1].copy(), state[2, j0:j1].copy()
+#: Contraction only (a * b + c as one FMA): the recurrence has no reduction to reorder, and
+#: without re-association each mode's expression compiles to the same operations whatever
+#: the loops around it (the same bits as the fastmath build of the same source, checked).
+CONTRACT = {"contract"}
+
+#: Modes the recurrence advances together over a run of steps: their coefficients, states
+#: and pieces of the loaded rows of phi (~20 rows of 2 KB) stay in L1 (48 KB) from step to
+#: step. A multiple of :data:`ALIGN`.
+REC_BLOCK = 256
+
+#: Loaded DOFs a step whose load is gathered in the loop that advances the modes (in
+#: registers; fewer: zero loads); a step with more adds the others first, in
+#: order, into a row of its own. Six: a node load (one node's six DOFs).
+FUSED_TERMS = 6
+
+
+@nb.njit(cache=True)
+def _difference_row(q_next, q, q_prev, h2, out):
+    """``out = (q_next − 2 q + q_prev) / h2`` in that order, no fastmath (second_difference's
+    bits, also where the recurrence that produced q_next has contraction)."""
+    for j in range(out.size):
+        out[j] = (q_next[j] - 2.0 * q[j] + q_prev[j]) / h2
+
+
+# Rows of a block's work array (flat, rows of REC_BLOCK: one base address and constant
+# offsets for all of them, in a loop that has few registers to spare): the ten rows of coef,
+# then q, q', p (state), the load being gathered.
+_Q, _QD, _PP, _PI, _WS_ROWS = 10, 11, 12, 13, 14
+
+
+@nb.njit(cache=True, fastmath=CONTRACT, inline="always")
+def _advance(j, x, ws, Qi):
+    """Mode j one step on, ``x_{t+1} = P x_t + G0 p_t + G1 p_{t+1}`` with ``p_{t+1} = x``
+    (ws: the block's work array, updated), q into Qi."""
+    b = REC_BLOCK
+    q, qd, pp = ws[_Q * b + j], ws[_QD * b + j], ws[_PP * b + j]
+    qn = ws[j] * q + ws[b + j] * qd + ws[4 * b + j] * pp + ws[6 * b + j] * x
+    vn = ws[2 * b + j] * q + ws[3 * b + j] * qd + ws[5 * b + j] * pp + ws[7 * b + j] * x
+    ws[_Q * b + j] = qn
+    ws[_QD * b + j] = vn
+    ws[_PP * b + j] = x
+    Qi[j] = qn
+
+
+@nb.njit(cache=True, fastmath=CONTRACT, inline="always")
+def _terms(j, x, f0, r0, f1, r1, f2, r2, f3, r3, f4, r4, f5, r5):
+    """``x + f0 r0[j] + … + f5 r5[j]``, one term after the other (as pi += f row)."""
+    x += f0 * r0[j]
+    x += f1 * r1[j]
+    x += f2 * r2[j]
+    x += f3 * r3[j]
+    x += f4 * r4[j]
+    x += f5 * r5[j]
+    return x
+
+
+@nb.njit(cache=True, fastmath=CONTRACT)
+def _recurrence_block(j0, j1, coef, p, phi, indptr, indices, data, state, t0, Q, Qd, Qdd, D,
+                      back, h2):
+    """:func:`modal_recurrence` of the modes ``j0 .. j1 − 1`` (one block, at most
+    :data:`REC_BLOCK`), steps inside."""
     m = j1 - j0
+    b = REC_BLOCK
+    ws = np.zeros(_WS_ROWS * b)
+    for r in range(10):
+        ws[r * b:r * b + m] = coef[r, j0:j1]
+    for r in range(3):
+        ws[(_Q + r) * b:(_Q + r) * b + m] = state[r, j0:j1]
+    q, qd, pp = ws[_Q * b:_Q * b + m], ws[_QD * b:_QD * b + m], ws[_PP * b:_PP * b + m]
+    pi = ws[_PI * b:_PI * b + m]      # zero but while a step's load is gathered into it
     given = p.shape[0] > 0
     keep_v = Qd.shape[0] > 0
     keep_a = Qdd.shape[0] > 0
-    pi = np.empty(m)
+    diff = D.shape[0] > 0
+    rk = np.zeros(FUSED_TERMS, dtype=np.int64)
+    fk = np.zeros(FUSED_TERMS)
     for i in range(Q.shape[0]):
         t = t0 + i
+        Qi = Q[i, j0:j1]
+        # The modal load's terms in the order of the loaded DOFs: those before ``split``
+        # into pi, the others (FUSED_TERMS at most) added in the loop that advances the modes.
+        lo, hi = (0, 0) if given else (indptr[t], indptr[t + 1])
+        split = hi if t == 0 else max(lo, hi - FUSED_TERMS)
         if given:
             pi[:] = p[i, j0:j1]
-        else:
-            pi[:] = 0.0
-            for k in range(indptr[t], indptr[t + 1]):
-                f = data[k]
-                row = phi[indices[k], j0:j1]
-                for j in range(m):
-                    pi[j] += f * row[j]
-        if t > 0:
+        for k in range(lo, split):
+            f = data[k]
+            row = phi[indices[k], j0:j1]
             for j in range(m):
-                qn = p00[j] * q[j] + p01[j] * qd[j] + g0q[j] * pp[j] + g1q[j] * pi[j]
-                vn = p10[j] * q[j] + p11[j] * qd[j] + g0v[j] * pp[j] + g1v[j] * pi[j]
-                q[j], qd[j] = qn, vn
-        Qi = Q[i, j0:j1]
-        for j in range(m):
-            Qi[j] = q[j]
-            pp[j] = pi[j]
+                pi[j] += f * row[j]
+        if t == 0:                    # the initial state: no step, its load kept
+            Qi[:] = q
+            pp[:] = pi
+        elif given:
+            for j in range(m):
+                _advance(j, pi[j], ws, Qi)
+        else:
+            # Terms past the step's last: zero loads on its last row (adding ±0 to a sum
+            # that is never −0, as it starts from +0: the same bits; phi finite).
+            for a in range(FUSED_TERMS):
+                k = min(split + a, hi - 1)
+                rk[a] = indices[k] if k >= lo else 0
+                fk[a] = data[k] if split + a < hi else 0.0
+            # Views taken whatever the condition (an array chosen by one costs reference
+            # counting at every step), indexed with j from 0 (no wraparound: unit stride).
+            r0, r1, r2 = phi[rk[0], j0:j1], phi[rk[1], j0:j1], phi[rk[2], j0:j1]
+            r3, r4, r5 = phi[rk[3], j0:j1], phi[rk[4], j0:j1], phi[rk[5], j0:j1]
+            f0, f1, f2, f3, f4, f5 = fk[0], fk[1], fk[2], fk[3], fk[4], fk[5]
+            if split > lo:            # the first terms in pi
+                for j in range(m):
+                    _advance(j, _terms(j, pi[j], f0, r0, f1, r1, f2, r2, f3, r3, f4, r4, f5,
+                                       r5), ws, Qi)
+            else:                     # all of them here (the same +0 start as pi's)
+                for j in range(m):
+                    _advance(j, _terms(j, 0.0, f0, r0, f1, r1, f2, r2, f3, r3, f4, r4, f5,
+                                       r5), ws, Qi)
+        if given or split > lo:
+            pi[:] = 0.0
         if keep_a:
             Ai = Qdd[i, j0:j1]
             for j in range(m):
-                Ai[j] = pi[j] - c2[j] * qd[j] - w2[j] * q[j]
+                Ai[j] = pp[j] - ws[8 * b + j] * qd[j] - ws[9 * b + j] * q[j]
         if keep_v:
             Qd[i, j0:j1] = qd
-    state[0, j0:j1] = q
-    state[1, j0:j1] = qd
-    state[2, j0:j1] = pp
+        if diff:
+            Di = D[i, j0:j1]
+            if i >= 2:
+                _difference_row(Qi, Q[i - 1, j0:j1], Q[i - 2, j0:j1], h2, Di)
+            elif i == 1:
+                _difference_row(Qi, Q[0, j0:j1], back[1, j0:j1], h2, Di)
+            else:
+                _difference_row(Qi, back[1, j0:j1], back[0, j0:j1], h2, Di)
+    for r in range(3):
+        state[r, j0:j1] = ws[(_Q + r) * b:(_Q + r) * b + m]
 
 
-@nb.njit(cache=True, fastmath=FAST)
-def modal_recurrence(coef, p, phi, indptr, indices, data, state, t0, Q, Qd, Qdd):
+@nb.njit(cache=True)
+def _recurrence_modes(j0, j1, coef, p, phi, indptr, indices, data, state, t0, Q, Qd, Qdd, D,
+                      back, h2):
+    """:func:`modal_recurrence` of the modes ``j0 .. j1 − 1`` alone (the others untouched),
+    in blocks of :data:`REC_BLOCK` modes (each mode's operations as on its own)."""
+    for b in range(j0, j1, REC_BLOCK):
+        _recurrence_block(b, min(b + REC_BLOCK, j1), coef, p, phi, indptr, indices, data,
+                          state, t0, Q, Qd, Qdd, D, back, h2)
+
+
+@nb.njit(cache=True)
+def modal_recurrence(coef, p, phi, indptr, indices, data, state, t0, Q, Qd, Qdd, D=None,
+                     back=None, h2=1.0):
     """Advance every mode over the chunk of steps ``t0 .. t0 + c − 1`` (c = Q.shape[0]).
 
     coef (10, m): P00, P01, P10, P11, G0q, G0v, G1q, G1v, 2ζω, ω². The modal load of the
@@ -103,30 +205,43 @@ def modal_recurrence(coef, p, phi, indptr, indices, data, state, t0, Q, Qd, Qdd)
     F (indptr, indices, data) and the mode shapes phi (n, m). state (3, m): q, q', p at step
     t0 − 1 (at t0 = 0: q0, q'0, unused), updated in place. Q, Qd, Qdd (c, m): q, q', q''
     at the steps (Qd or Qdd of shape (0, m): not kept).
+
+    D (c, m), if given: the central second difference of q at the step before each row's,
+    ``D[i] = (q_{t0+i} − 2 q_{t0+i−1} + q_{t0+i−2}) / h2`` (:func:`second_difference`'s
+    operations), computed as each row of Q is (in cache); back (2, m): q at the steps
+    t0 − 2 and t0 − 1. (At t0 = 0, D[0] is the difference of Q[0] and back: no step's.)
     """
-    _recurrence_modes(0, coef.shape[1], coef, p, phi, indptr, indices, data, state, t0, Q, Qd,
-                      Qdd)
+    if D is None:
+        none = np.empty((0, coef.shape[1]))
+        _recurrence_modes(0, coef.shape[1], coef, p, phi, indptr, indices, data, state, t0, Q,
+                          Qd, Qdd, none, none, h2)
+    else:
+        _recurrence_modes(0, coef.shape[1], coef, p, phi, indptr, indices, data, state, t0, Q,
+                          Qd, Qdd, D, back, h2)
 
 
-@nb.njit(cache=True, fastmath=FAST, parallel=True)
+@nb.njit(cache=True, parallel=True)
 def modal_recurrence_parallel(coef, p, phi, indptr, indices, data, state, t0, Q, Qd, Qdd,
-                              n_threads):
+                              n_threads, D=None, back=None, h2=1.0):
     """:func:`modal_recurrence` on ``n_threads`` of numba's threads (numba's current number,
     ``numba.get_num_threads()``, passed in: the function is then cacheable), one block of
     modes each (the modes are independent: the same numbers as one thread, bit for bit)."""
     bounds = thread_blocks(coef.shape[1], n_threads, ALIGN)
-    for b in nb.prange(bounds.size - 1):
-        _recurrence_modes(bounds[b], bounds[b + 1], coef, p, phi, indptr, indices, data, state,
-                          t0, Q, Qd, Qdd)
+    if D is None:
+        none = np.empty((0, coef.shape[1]))
+        for b in nb.prange(bounds.size - 1):
+            _recurrence_modes(bounds[b], bounds[b + 1], coef, p, phi, indptr, indices, data,
+                              state, t0, Q, Qd, Qdd, none, none, h2)
+    else:
+        for b in nb.prange(bounds.size - 1):
+            _recurrence_modes(bounds[b], bounds[b + 1], coef, p, phi, indptr, indices, data,
+                              state, t0, Q, Qd, Qdd, D, back, h2)
 
 
 @nb.njit(cache=True)
 def _second_difference_steps(i0, i1, Q, before, n_c, h2, R):
-    m = Q.shape[1]
     for i in range(i0, min(i1, n_c)):
-        prev = before if i == 0 else Q[i - 1]
-        for j in range(m):
-            R[i, j] = (Q[i + 1, j] - 2.0 * Q[i, j] + prev[j]) / h2
+        _difference_row(Q[i + 1], Q[i], before if i == 0 else Q[i - 1], h2, R[i])
 
 
 @nb.njit(cache=True)
