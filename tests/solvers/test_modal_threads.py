@@ -259,12 +259,14 @@ def _run(system, n_modes, rates):
                                             (14, "modal")])
 def test_two_threads_give_the_one_thread_record(system, monkeypatch, n_modes, rates):
     """Every mode (48) or 14 with the static correction's lag, the refinement recomputing
-    its chunks (KEEP_BYTES = HOLD_BYTES = 0) and every kernel call on the threads
+    its chunks (KEEP_BYTES = HOLD_BYTES = 0, chunks of 512 steps: second differences fused
+    into the recurrence and of the rows carried over) and every kernel call on the threads
     (PARALLEL_WORK = 0): with the dense products whole the record (envelopes, steps,
     companions, histories, rates, read-outs) is the one-thread record bit for bit; with them
     split (every product, SPLIT_WORK = 0) it is within 1e-13 of each quantity's largest
     value (OpenBLAS's round-off by the pieces' shapes) and the steps of the extremes are
     the same."""
+    monkeypatch.setattr(modal_transient, "CHUNK_STEPS", 512)
     one = _run(system, n_modes, rates)
     monkeypatch.setattr(modal_transient, "KEEP_BYTES", 0)
     monkeypatch.setattr(modal_transient, "HOLD_BYTES", 0)

@@ -245,8 +245,9 @@ def _second_difference_steps(i0, i1, Q, before, n_c, h2, R):
 
 
 @nb.njit(cache=True)
-def _last_difference(Q, before, rows, h2, R):
-    """The run's last step: the backward difference."""
+def backward_difference(Q, before, rows, h2, R):
+    """The run's last step (row ``rows − 1`` of Q, R): the backward difference, from Q and
+    ``before`` (q at the step before Q's first), as :func:`second_difference` takes it."""
     i = rows - 1
     prev = before if i < 2 else Q[i - 2]
     for j in range(Q.shape[1]):
@@ -266,7 +267,7 @@ def second_difference(Q, before, t_start, rows, n_t, h2, R):
     n_c = min(rows, n_t - 1 - t_start)               # steps with a next one
     _second_difference_steps(0, n_c, Q, before, n_c, h2, R)
     if n_c < rows:
-        _last_difference(Q, before, rows, h2, R)
+        backward_difference(Q, before, rows, h2, R)
 
 
 @nb.njit(cache=True, parallel=True)
@@ -281,7 +282,7 @@ def second_difference_parallel(Q, before, t_start, rows, n_t, h2, R, n_threads):
     for b in nb.prange(bounds.size - 1):
         _second_difference_steps(bounds[b], bounds[b + 1], Q, before, n_c, h2, R)
     if n_c < rows:
-        _last_difference(Q, before, rows, h2, R)
+        backward_difference(Q, before, rows, h2, R)
 
 
 @nb.njit(cache=True)
