@@ -201,6 +201,30 @@ def test_parallel_recurrence_is_the_serial_one_bit_for_bit(two_threads, m, block
         np.testing.assert_array_equal(a, b)
 
 
+@pytest.mark.parametrize("m, blocks", [(37, 2), (300, 2), (601, 3)])
+def test_parallel_fused_second_difference_is_the_serial_one_bit_for_bit(two_threads, m,
+                                                                        blocks):
+    """The recurrence with its second difference (D) on the threads: q, D and the final
+    state equal the serial kernel's exactly (blocks of modes of the threads and of
+    REC_BLOCK that do not coincide)."""
+    rng = np.random.default_rng(m)
+    n, c, t0 = 40, 333, 17
+    coef = rng.standard_normal((10, m)) * 0.3
+    phi = rng.standard_normal((n, m))
+    F = _load(n, t0 + c + 1)
+    args = (F.indptr.astype(np.int64), F.indices.astype(np.int64), F.data)
+    back = rng.standard_normal((2, m))
+    none = np.zeros((0, m))
+    out = []
+    for kernel, extra in ((mk.modal_recurrence, ()), (mk.modal_recurrence_parallel, (blocks,))):
+        state = np.random.default_rng(9).standard_normal((3, m))
+        Q, D = np.empty((c, m)), np.empty((c, m))
+        kernel(coef, none, phi, *args, state, t0, Q, none, none, *extra, D, back, 1e-6)
+        out.append((Q, D, state))
+    for a, b in zip(*out, strict=True):
+        np.testing.assert_array_equal(a, b)
+
+
 @pytest.mark.parametrize("t_start, rows", [(0, 299), (100, 300), (700, 300)])
 def test_parallel_second_difference_is_the_serial_one_bit_for_bit(two_threads, t_start, rows):
     """Middle chunks (a next step for each) and the run's last (backward difference)."""

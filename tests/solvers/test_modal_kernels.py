@@ -1,0 +1,137 @@
+"""The modal transient's compiled recurrence (solvers/modal_kernels.py).
+
+References: the second difference fused into the recurrence against the recurrence followed
+by :func:`second_difference` (the same operations: tolerance 0, exact equality), and the
+recurrence against a step-by-step NumPy evaluation of ``x_{t+1} = P x_t + G0 p_t + G1 p_{t+1}``
+with ``p = Φᵀ f`` (dense, NumPy's own summation, no FMA: round-off only, 1e-13 of each mode's
+largest value over 700 steps of a stable P; measured 5e-15).
+"""
+
+import numpy as np
+import pytest
+import scipy.sparse as sp
+
+from bridgedyn.solvers import modal_kernels as mk
+
+
+def _problem(m, n=30, n_t=700, per_step=6, seed=0):
+    """Coefficients of stable, lightly damped modes (a rotation by ω h, scaled by 0.999),
+    mode shapes, and a load of ``per_step`` DOFs a step (0 at the steps t % 17 == 5)."""
+    rng = np.random.default_rng(seed)
+    wh = rng.uniform(0.01, 2.0, m)
+    c, s = 0.999 * np.cos(wh), 0.999 * np.sin(wh)
+    coef = np.vstack([c, s, -s, c, rng.standard_normal((4, m)) * 0.1,
+                      rng.uniform(0.1, 1.0, m), rng.uniform(1.0, 10.0, m)])
+    phi = rng.standard_normal((n, m))
+    cols = []
+    for t in range(n_t):
+        k = 0 if t % 17 == 5 else per_step
+        rows = rng.choice(n, size=k, replace=False)
+        cols.append(sp.csc_matrix((rng.standard_normal(k), (rows, np.zeros(k, int))),
+                                  shape=(n, 1)))
+    F = sp.hstack(cols, format="csc")
+    return coef, phi, F
+
+
+def _csc(F):
+    return F.indptr.astype(np.int64), F.indices.astype(np.int64), F.data.astype(float)
+
+
+def _numpy_recurrence(coef, phi, F, q0, v0, n_t):
+    """q of every step by NumPy, one step after the other (the kernel's equations)."""
+    P = coef[:4].reshape(2, 2, -1)
+    G0, G1 = coef[4:6], coef[6:8]
+    p = np.asarray(F.T @ phi)                                   # (n_t, m): Φᵀ f
+    x = np.vstack([q0, v0])
+    Q = np.empty((n_t, coef.shape[1]))
+    Q[0] = x[0]
+    for t in range(1, n_t):
+        x = np.einsum("abm,bm->am", P, x) + G0 * p[t - 1] + G1 * p[t]
+        Q[t] = x[0]
+    return Q, p
+
+
+@pytest.mark.parametrize("m", [5, 256, 300, 613])
+@pytest.mark.parametrize("per_step", [0, 3, 6, 9, 14])
+def test_recurrence_is_the_numpy_recurrence(m, per_step):
+    """Mode counts below, at and above a block (REC_BLOCK) and loads of fewer, as many and
+    more DOFs a step than the loop gathers (FUSED_TERMS), in chunks (state carried):
+    q equals the NumPy evaluation to 1e-13 of each mode's largest |q| (measured 5e-15), and
+    q'' is ``p − 2ζω q' − ω² q`` of the same step (1e-13)."""
+    coef, phi, F = _problem(m, per_step=per_step, seed=m + per_step)
+    n_t = F.shape[1]
+    rng = np.random.default_rng(1)
+    q0, v0 = rng.standard_normal(m), rng.standard_normal(m)
+    state = np.vstack([q0, v0, np.zeros(m)])
+    Q, Qd, A = (np.empty((n_t, m)) for _ in range(3))
+    none = np.zeros((0, m))
+    for t0, t1 in ((0, 250), (250, 251), (251, n_t)):
+        mk.modal_recurrence(coef, none, phi, *_csc(F), state, t0, Q[t0:t1], Qd[t0:t1],
+                            A[t0:t1])
+    ref, p = _numpy_recurrence(coef, phi, F, q0, v0, n_t)
+    scale = np.abs(ref).max(axis=0) + 1e-300
+    assert np.max(np.abs(Q - ref) / scale) <= 1e-13
+    rates = p - coef[8] * Qd - coef[9] * Q
+    assert np.max(np.abs(A - rates) / (np.abs(rates).max(axis=0) + 1e-300)) <= 1e-13
+    np.testing.assert_array_equal(state[0], Q[-1])
+    np.testing.assert_array_equal(state[1], Qd[-1])
+
+
+@pytest.mark.parametrize("m", [7, 256, 300])
+@pytest.mark.parametrize("carried", [0, 1, 2, 3])
+@pytest.mark.parametrize("per_step", [6, 11])
+def test_fused_second_difference_is_the_unfused_one_bit_for_bit(m, carried, per_step):
+    """A chunk of steps t_start .. whose first ``carried`` rows are given (as the transient's
+    chunks carry them over) and the others produced by the recurrence: the second
+    difference computed as each row is produced (D, with ``back`` = q at the two steps
+    before the produced rows) equals :func:`second_difference` of the finished chunk,
+    exactly, and q is the same with and without it (tolerance 0)."""
+    coef, phi, F = _problem(m, per_step=per_step, seed=3)
+    n_t, h2 = F.shape[1], 1.3e-3 ** 2
+    none = np.zeros((0, m))
+    # The run up to the chunk: q of every step (the rows carried and the one before).
+    full = np.empty((n_t, m))
+    state = np.zeros((3, m))
+    mk.modal_recurrence(coef, none, phi, *_csc(F), state, 0, full, none, none)
+    t_start = 0 if carried == 0 else 300
+    rows = 200
+    Q = np.empty((rows + 1, m))
+    Q[:carried] = full[t_start:t_start + carried]
+    before = full[max(t_start - 1, 0)]
+    start = np.zeros((3, m))
+    if t_start + carried > 0:              # the state at the step before the produced rows
+        start = np.zeros((3, m))
+        mk.modal_recurrence(coef, none, phi, *_csc(F), start, 0,
+                            np.empty((t_start + carried, m)), none, none)
+    unfused, fused = start.copy(), start.copy()
+    Q1, Q2 = Q.copy(), Q.copy()
+    mk.modal_recurrence(coef, none, phi, *_csc(F), unfused, t_start + carried, Q1[carried:],
+                        none, none)
+    R1 = np.full((rows, m), np.nan)
+    mk.second_difference(Q1, before, t_start, rows, n_t, h2, R1)
+    # The fused call: D row i is the difference at the step before produced row i.
+    Rx = np.full((rows + 1, m), np.nan)
+    if carried >= 2:
+        mk.second_difference(Q2, before, t_start, carried - 1, n_t, h2, Rx[1:])
+    back = np.stack((Q2[carried - 2] if carried >= 2 else before, Q2[carried - 1])) \
+        if carried >= 1 else np.stack((start[0], start[0]))
+    mk.modal_recurrence(coef, none, phi, *_csc(F), fused, t_start + carried, Q2[carried:],
+                        none, none, Rx[carried:], back, h2)
+    np.testing.assert_array_equal(Q2, Q1)
+    np.testing.assert_array_equal(fused, unfused)
+    np.testing.assert_array_equal(Rx[1:], R1)
+    np.testing.assert_array_equal(Q1[:rows], full[t_start:t_start + rows])   # the same run
+
+
+def test_backward_difference_is_the_last_row_of_second_difference():
+    """The run's last step: :func:`backward_difference` writes what :func:`second_difference`
+    writes there (bit for bit), the step before's central difference."""
+    rng = np.random.default_rng(2)
+    n_t, m, rows, h2 = 300, 9, 100, 2e-6
+    Q = rng.standard_normal((rows, m))
+    before = rng.standard_normal(m)
+    R1, R2 = np.full((rows, m), np.nan), np.full((rows, m), np.nan)
+    mk.second_difference(Q, before, n_t - rows, rows, n_t, h2, R1)
+    mk.backward_difference(Q, before, rows, h2, R2)
+    np.testing.assert_array_equal(R2[-1], R1[-1])
+    np.testing.assert_array_equal(R1[-1], R1[-2])
