@@ -14,9 +14,10 @@ import scipy.sparse as sp
 from bridgedyn.solvers import modal_kernels as mk
 
 
-def _problem(m, n=30, n_t=700, per_step=6, seed=0):
+def _problem(m, n=30, n_t=700, per_step=6, seed=0, run=1):
     """Coefficients of stable, lightly damped modes (a rotation by ω h, scaled by 0.999),
-    mode shapes, and a load of ``per_step`` DOFs a step (0 at the steps t % 17 == 5)."""
+    mode shapes, and a load of ``per_step`` DOFs a step (0 at the steps t % 17 == 5), the
+    same DOFs over runs of ``run`` steps (as a vehicle's between nodes)."""
     rng = np.random.default_rng(seed)
     wh = rng.uniform(0.01, 2.0, m)
     c, s = 0.999 * np.cos(wh), 0.999 * np.sin(wh)
@@ -24,9 +25,12 @@ def _problem(m, n=30, n_t=700, per_step=6, seed=0):
                       rng.uniform(0.1, 1.0, m), rng.uniform(1.0, 10.0, m)])
     phi = rng.standard_normal((n, m))
     cols = []
+    drawn = rng.choice(n, size=per_step, replace=False)
     for t in range(n_t):
         k = 0 if t % 17 == 5 else per_step
-        rows = rng.choice(n, size=k, replace=False)
+        if t % run == 0:
+            drawn = rng.choice(n, size=per_step, replace=False)
+        rows = drawn[:k]
         cols.append(sp.csc_matrix((rng.standard_normal(k), (rows, np.zeros(k, int))),
                                   shape=(n, 1)))
     F = sp.hstack(cols, format="csc")
@@ -53,12 +57,14 @@ def _numpy_recurrence(coef, phi, F, q0, v0, n_t):
 
 @pytest.mark.parametrize("m", [5, 256, 300, 613])
 @pytest.mark.parametrize("per_step", [0, 3, 6, 9, 14])
-def test_recurrence_is_the_numpy_recurrence(m, per_step):
+@pytest.mark.parametrize("run", [1, 7])
+def test_recurrence_is_the_numpy_recurrence(m, per_step, run):
     """Mode counts below, at and above a block (REC_BLOCK) and loads of fewer, as many and
-    more DOFs a step than the loop gathers (FUSED_TERMS), in chunks (state carried):
+    more DOFs a step than the loop gathers (FUSED_TERMS), new DOFs every step or the same
+    over runs of steps (two steps at a time), in chunks (state carried):
     q equals the NumPy evaluation to 1e-13 of each mode's largest |q| (measured 5e-15), and
     q'' is ``p − 2ζω q' − ω² q`` of the same step (1e-13)."""
-    coef, phi, F = _problem(m, per_step=per_step, seed=m + per_step)
+    coef, phi, F = _problem(m, per_step=per_step, seed=m + per_step, run=run)
     n_t = F.shape[1]
     rng = np.random.default_rng(1)
     q0, v0 = rng.standard_normal(m), rng.standard_normal(m)
@@ -79,14 +85,14 @@ def test_recurrence_is_the_numpy_recurrence(m, per_step):
 
 @pytest.mark.parametrize("m", [7, 256, 300])
 @pytest.mark.parametrize("carried", [0, 1, 2, 3])
-@pytest.mark.parametrize("per_step", [6, 11])
-def test_fused_second_difference_is_the_unfused_one_bit_for_bit(m, carried, per_step):
+@pytest.mark.parametrize("per_step, run", [(6, 1), (6, 7), (11, 7)])
+def test_fused_second_difference_is_the_unfused_one_bit_for_bit(m, carried, per_step, run):
     """A chunk of steps t_start .. whose first ``carried`` rows are given (as the transient's
     chunks carry them over) and the others produced by the recurrence: the second
     difference computed as each row is produced (D, with ``back`` = q at the two steps
     before the produced rows) equals :func:`second_difference` of the finished chunk,
     exactly, and q is the same with and without it (tolerance 0)."""
-    coef, phi, F = _problem(m, per_step=per_step, seed=3)
+    coef, phi, F = _problem(m, per_step=per_step, seed=3, run=run)
     n_t, h2 = F.shape[1], 1.3e-3 ** 2
     none = np.zeros((0, m))
     # The run up to the chunk: q of every step (the rows carried and the one before).
@@ -135,3 +141,21 @@ def test_backward_difference_is_the_last_row_of_second_difference():
     mk.backward_difference(Q, before, rows, h2, R2)
     np.testing.assert_array_equal(R2[-1], R1[-1])
     np.testing.assert_array_equal(R1[-1], R1[-2])
+
+
+@pytest.mark.parametrize("m", [8, 300])
+@pytest.mark.parametrize("per_step", [4, 6, 9])
+def test_two_steps_at_a_time_are_two_single_steps_bit_for_bit(m, per_step):
+    """Steps that load the same DOFs advance two at a time (their rows of phi read once):
+    q and the final state equal those of the same run advanced one step per call (no
+    pairs), exactly, with the load of 6 DOFs of the paper case's node load and others."""
+    coef, phi, F = _problem(m, per_step=per_step, seed=5, run=9)
+    n_t = F.shape[1]
+    none = np.zeros((0, m))
+    whole, single = np.zeros((3, m)), np.zeros((3, m))
+    Q1, Q2 = np.empty((n_t, m)), np.empty((n_t, m))
+    mk.modal_recurrence(coef, none, phi, *_csc(F), whole, 0, Q1, none, none)
+    for t in range(n_t):
+        mk.modal_recurrence(coef, none, phi, *_csc(F), single, t, Q2[t:t + 1], none, none)
+    np.testing.assert_array_equal(Q1, Q2)
+    np.testing.assert_array_equal(whole, single)

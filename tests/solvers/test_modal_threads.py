@@ -206,12 +206,13 @@ def test_parallel_fused_second_difference_is_the_serial_one_bit_for_bit(two_thre
                                                                         blocks):
     """The recurrence with its second difference (D) on the threads: q, D and the final
     state equal the serial kernel's exactly (blocks of modes of the threads and of
-    REC_BLOCK that do not coincide)."""
+    REC_BLOCK that do not coincide; each load on the same DOFs for three steps: steps
+    advanced two at a time)."""
     rng = np.random.default_rng(m)
     n, c, t0 = 40, 333, 17
     coef = rng.standard_normal((10, m)) * 0.3
     phi = rng.standard_normal((n, m))
-    F = _load(n, t0 + c + 1)
+    F = sp.csc_matrix(np.repeat(_load(n, t0 + c + 1).toarray(), 3, axis=1)[:, :t0 + c + 1])
     args = (F.indptr.astype(np.int64), F.indices.astype(np.int64), F.data)
     back = rng.standard_normal((2, m))
     none = np.zeros((0, m))

@@ -80,17 +80,38 @@ _Q, _QD, _PP, _PI, _WS_ROWS = 10, 11, 12, 13, 14
 
 
 @nb.njit(cache=True, fastmath=CONTRACT, inline="always")
-def _advance(j, x, ws, Qi):
-    """Mode j one step on, ``x_{t+1} = P x_t + G0 p_t + G1 p_{t+1}`` with ``p_{t+1} = x``
-    (ws: the block's work array, updated), q into Qi."""
+def _next(j, q, qd, pp, x, ws):
+    """Mode j's (q, q') one step on from (q, q', p) with the next load x:
+    ``x_{t+1} = P x_t + G0 p_t + G1 p_{t+1}`` (ws: the block's work array)."""
     b = REC_BLOCK
-    q, qd, pp = ws[_Q * b + j], ws[_QD * b + j], ws[_PP * b + j]
     qn = ws[j] * q + ws[b + j] * qd + ws[4 * b + j] * pp + ws[6 * b + j] * x
     vn = ws[2 * b + j] * q + ws[3 * b + j] * qd + ws[5 * b + j] * pp + ws[7 * b + j] * x
+    return qn, vn
+
+
+@nb.njit(cache=True, fastmath=CONTRACT, inline="always")
+def _advance(j, x, ws, Qi):
+    """Mode j one step on with the load x, its state in ws updated, q into Qi."""
+    b = REC_BLOCK
+    qn, vn = _next(j, ws[_Q * b + j], ws[_QD * b + j], ws[_PP * b + j], x, ws)
     ws[_Q * b + j] = qn
     ws[_QD * b + j] = vn
     ws[_PP * b + j] = x
     Qi[j] = qn
+
+
+@nb.njit(cache=True, fastmath=CONTRACT, inline="always")
+def _advance2(j, x1, x2, ws, Q1, Q2):
+    """Mode j two steps on with the loads x1, x2 (each step's operations as in
+    :func:`_advance`; the coefficients and state loaded once), q into Q1 and Q2."""
+    b = REC_BLOCK
+    q1, v1 = _next(j, ws[_Q * b + j], ws[_QD * b + j], ws[_PP * b + j], x1, ws)
+    q2, v2 = _next(j, q1, v1, x1, x2, ws)
+    ws[_Q * b + j] = q2
+    ws[_QD * b + j] = v2
+    ws[_PP * b + j] = x2
+    Q1[j] = q1
+    Q2[j] = q2
 
 
 @nb.njit(cache=True, fastmath=CONTRACT, inline="always")
@@ -105,11 +126,49 @@ def _terms(j, x, f0, r0, f1, r1, f2, r2, f3, r3, f4, r4, f5, r5):
     return x
 
 
+@nb.njit(cache=True)
+def _same_rows(indptr, indices, t):
+    """Whether steps t and t + 1 load the same DOFs, in the same order, FUSED_TERMS at most
+    (their modal loads then come from the same rows of phi, read once for both)."""
+    lo, hi, lo2 = indptr[t], indptr[t + 1], indptr[t + 1]
+    if hi - lo > FUSED_TERMS or indptr[t + 2] - lo2 != hi - lo:
+        return False
+    same = True
+    for a in range(hi - lo):
+        same = same and indices[lo + a] == indices[lo2 + a]
+    return same
+
+
+@nb.njit(cache=True)
+def _padded_terms(indptr, indices, data, t, split, rk, fk):
+    """Rows (rk) and loads (fk) of the last FUSED_TERMS terms of step t's modal load (from
+    ``split``); past the step's last, zero loads on its last row (adding ±0 to a sum that
+    is never −0, as it starts from +0: the same bits; phi finite)."""
+    lo, hi = indptr[t], indptr[t + 1]
+    for a in range(FUSED_TERMS):
+        k = min(split + a, hi - 1)
+        rk[a] = indices[k] if k >= lo else 0
+        fk[a] = data[k] if split + a < hi else 0.0
+
+
+@nb.njit(cache=True, inline="always")
+def _difference_at(i, Q, back, h2, D, j0, j1):
+    """Row i of D: the second difference at the step before Q's row i (back: q at the two
+    steps before Q's first)."""
+    Di = D[i, j0:j1]
+    if i >= 2:
+        _difference_row(Q[i, j0:j1], Q[i - 1, j0:j1], Q[i - 2, j0:j1], h2, Di)
+    elif i == 1:
+        _difference_row(Q[1, j0:j1], Q[0, j0:j1], back[1, j0:j1], h2, Di)
+    else:
+        _difference_row(Q[0, j0:j1], back[1, j0:j1], back[0, j0:j1], h2, Di)
+
+
 @nb.njit(cache=True, fastmath=CONTRACT)
 def _recurrence_block(j0, j1, coef, p, phi, indptr, indices, data, state, t0, Q, Qd, Qdd, D,
                       back, h2):
     """:func:`modal_recurrence` of the modes ``j0 .. j1 − 1`` (one block, at most
-    :data:`REC_BLOCK`), steps inside."""
+    :data:`REC_BLOCK`), steps inside: two at a time where they load the same DOFs."""
     m = j1 - j0
     b = REC_BLOCK
     ws = np.zeros(_WS_ROWS * b)
@@ -125,9 +184,33 @@ def _recurrence_block(j0, j1, coef, p, phi, indptr, indices, data, state, t0, Q,
     diff = D.shape[0] > 0
     rk = np.zeros(FUSED_TERMS, dtype=np.int64)
     fk = np.zeros(FUSED_TERMS)
-    for i in range(Q.shape[0]):
+    fk2 = np.zeros(FUSED_TERMS)
+    c = Q.shape[0]
+    i = 0
+    while i < c:
         t = t0 + i
         Qi = Q[i, j0:j1]
+        pair = not (given or keep_a or keep_v) and t > 0 and i + 1 < c and \
+            _same_rows(indptr, indices, t)
+        if pair:
+            _padded_terms(indptr, indices, data, t, indptr[t], rk, fk)
+            _padded_terms(indptr, indices, data, t + 1, indptr[t + 1], rk, fk2)
+            # Views taken whatever the condition (an array chosen by one costs reference
+            # counting at every step), indexed with j from 0 (no wraparound: unit stride).
+            r0, r1, r2 = phi[rk[0], j0:j1], phi[rk[1], j0:j1], phi[rk[2], j0:j1]
+            r3, r4, r5 = phi[rk[3], j0:j1], phi[rk[4], j0:j1], phi[rk[5], j0:j1]
+            f0, f1, f2, f3, f4, f5 = fk[0], fk[1], fk[2], fk[3], fk[4], fk[5]
+            g0, g1, g2, g3, g4, g5 = fk2[0], fk2[1], fk2[2], fk2[3], fk2[4], fk2[5]
+            Q2 = Q[i + 1, j0:j1]
+            for j in range(m):
+                x1 = _terms(j, 0.0, f0, r0, f1, r1, f2, r2, f3, r3, f4, r4, f5, r5)
+                x2 = _terms(j, 0.0, g0, r0, g1, r1, g2, r2, g3, r3, g4, r4, g5, r5)
+                _advance2(j, x1, x2, ws, Qi, Q2)
+            if diff:
+                _difference_at(i, Q, back, h2, D, j0, j1)
+                _difference_at(i + 1, Q, back, h2, D, j0, j1)
+            i += 2
+            continue
         # The modal load's terms in the order of the loaded DOFs: those before ``split``
         # into pi, the others (FUSED_TERMS at most) added in the loop that advances the modes.
         lo, hi = (0, 0) if given else (indptr[t], indptr[t + 1])
@@ -146,14 +229,7 @@ def _recurrence_block(j0, j1, coef, p, phi, indptr, indices, data, state, t0, Q,
             for j in range(m):
                 _advance(j, pi[j], ws, Qi)
         else:
-            # Terms past the step's last: zero loads on its last row (adding ±0 to a sum
-            # that is never −0, as it starts from +0: the same bits; phi finite).
-            for a in range(FUSED_TERMS):
-                k = min(split + a, hi - 1)
-                rk[a] = indices[k] if k >= lo else 0
-                fk[a] = data[k] if split + a < hi else 0.0
-            # Views taken whatever the condition (an array chosen by one costs reference
-            # counting at every step), indexed with j from 0 (no wraparound: unit stride).
+            _padded_terms(indptr, indices, data, t, split, rk, fk)
             r0, r1, r2 = phi[rk[0], j0:j1], phi[rk[1], j0:j1], phi[rk[2], j0:j1]
             r3, r4, r5 = phi[rk[3], j0:j1], phi[rk[4], j0:j1], phi[rk[5], j0:j1]
             f0, f1, f2, f3, f4, f5 = fk[0], fk[1], fk[2], fk[3], fk[4], fk[5]
@@ -174,13 +250,8 @@ def _recurrence_block(j0, j1, coef, p, phi, indptr, indices, data, state, t0, Q,
         if keep_v:
             Qd[i, j0:j1] = qd
         if diff:
-            Di = D[i, j0:j1]
-            if i >= 2:
-                _difference_row(Qi, Q[i - 1, j0:j1], Q[i - 2, j0:j1], h2, Di)
-            elif i == 1:
-                _difference_row(Qi, Q[0, j0:j1], back[1, j0:j1], h2, Di)
-            else:
-                _difference_row(Qi, back[1, j0:j1], back[0, j0:j1], h2, Di)
+            _difference_at(i, Q, back, h2, D, j0, j1)
+        i += 1
     for r in range(3):
         state[r, j0:j1] = ws[(_Q + r) * b:(_Q + r) * b + m]
 
