@@ -1,10 +1,9 @@
 """The modal transient's compiled recurrence (solvers/modal_kernels.py).
 
-References: the second difference fused into the recurrence against the recurrence followed
-by :func:`second_difference` (the same operations: tolerance 0, exact equality), and the
-recurrence against a step-by-step NumPy evaluation of ``x_{t+1} = P x_t + G0 p_t + G1 p_{t+1}``
+References: a step-by-step NumPy evaluation of ``x_{t+1} = P x_t + G0 p_t + G1 p_{t+1}``
 with ``p = Φᵀ f`` (dense, NumPy's own summation, no FMA: round-off only, 1e-13 of each mode's
-largest value over 700 steps of a stable P; measured 5e-15).
+largest value over 700 steps of a stable P; measured 5e-15), and the kernel advancing one
+step per call (no two steps at a time: the same operations, tolerance 0, exact equality).
 """
 
 import numpy as np
@@ -81,66 +80,6 @@ def test_recurrence_is_the_numpy_recurrence(m, per_step, run):
     assert np.max(np.abs(A - rates) / (np.abs(rates).max(axis=0) + 1e-300)) <= 1e-13
     np.testing.assert_array_equal(state[0], Q[-1])
     np.testing.assert_array_equal(state[1], Qd[-1])
-
-
-@pytest.mark.parametrize("m", [7, 256, 300])
-@pytest.mark.parametrize("carried", [0, 1, 2, 3])
-@pytest.mark.parametrize("per_step, run", [(6, 1), (6, 7), (11, 7)])
-def test_fused_second_difference_is_the_unfused_one_bit_for_bit(m, carried, per_step, run):
-    """A chunk of steps t_start .. whose first ``carried`` rows are given (as the transient's
-    chunks carry them over) and the others produced by the recurrence: the second
-    difference computed as each row is produced (D, with ``back`` = q at the two steps
-    before the produced rows) equals :func:`second_difference` of the finished chunk,
-    exactly, and q is the same with and without it (tolerance 0)."""
-    coef, phi, F = _problem(m, per_step=per_step, seed=3, run=run)
-    n_t, h2 = F.shape[1], 1.3e-3 ** 2
-    none = np.zeros((0, m))
-    # The run up to the chunk: q of every step (the rows carried and the one before).
-    full = np.empty((n_t, m))
-    state = np.zeros((3, m))
-    mk.modal_recurrence(coef, none, phi, *_csc(F), state, 0, full, none, none)
-    t_start = 0 if carried == 0 else 300
-    rows = 200
-    Q = np.empty((rows + 1, m))
-    Q[:carried] = full[t_start:t_start + carried]
-    before = full[max(t_start - 1, 0)]
-    start = np.zeros((3, m))
-    if t_start + carried > 0:              # the state at the step before the produced rows
-        start = np.zeros((3, m))
-        mk.modal_recurrence(coef, none, phi, *_csc(F), start, 0,
-                            np.empty((t_start + carried, m)), none, none)
-    unfused, fused = start.copy(), start.copy()
-    Q1, Q2 = Q.copy(), Q.copy()
-    mk.modal_recurrence(coef, none, phi, *_csc(F), unfused, t_start + carried, Q1[carried:],
-                        none, none)
-    R1 = np.full((rows, m), np.nan)
-    mk.second_difference(Q1, before, t_start, rows, n_t, h2, R1)
-    # The fused call: D row i is the difference at the step before produced row i.
-    Rx = np.full((rows + 1, m), np.nan)
-    if carried >= 2:
-        mk.second_difference(Q2, before, t_start, carried - 1, n_t, h2, Rx[1:])
-    back = np.stack((Q2[carried - 2] if carried >= 2 else before, Q2[carried - 1])) \
-        if carried >= 1 else np.stack((start[0], start[0]))
-    mk.modal_recurrence(coef, none, phi, *_csc(F), fused, t_start + carried, Q2[carried:],
-                        none, none, Rx[carried:], back, h2)
-    np.testing.assert_array_equal(Q2, Q1)
-    np.testing.assert_array_equal(fused, unfused)
-    np.testing.assert_array_equal(Rx[1:], R1)
-    np.testing.assert_array_equal(Q1[:rows], full[t_start:t_start + rows])   # the same run
-
-
-def test_backward_difference_is_the_last_row_of_second_difference():
-    """The run's last step: :func:`backward_difference` writes what :func:`second_difference`
-    writes there (bit for bit), the step before's central difference."""
-    rng = np.random.default_rng(2)
-    n_t, m, rows, h2 = 300, 9, 100, 2e-6
-    Q = rng.standard_normal((rows, m))
-    before = rng.standard_normal(m)
-    R1, R2 = np.full((rows, m), np.nan), np.full((rows, m), np.nan)
-    mk.second_difference(Q, before, n_t - rows, rows, n_t, h2, R1)
-    mk.backward_difference(Q, before, rows, h2, R2)
-    np.testing.assert_array_equal(R2[-1], R1[-1])
-    np.testing.assert_array_equal(R1[-1], R1[-2])
 
 
 @pytest.mark.parametrize("m", [8, 300])

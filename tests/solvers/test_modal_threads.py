@@ -202,26 +202,23 @@ def test_parallel_recurrence_is_the_serial_one_bit_for_bit(two_threads, m, block
 
 
 @pytest.mark.parametrize("m, blocks", [(37, 2), (300, 2), (601, 3)])
-def test_parallel_fused_second_difference_is_the_serial_one_bit_for_bit(two_threads, m,
-                                                                        blocks):
-    """The recurrence with its second difference (D) on the threads: q, D and the final
-    state equal the serial kernel's exactly (blocks of modes of the threads and of
-    REC_BLOCK that do not coincide; each load on the same DOFs for three steps: steps
-    advanced two at a time)."""
+def test_parallel_recurrence_two_steps_at_a_time_is_the_serial_one(two_threads, m, blocks):
+    """Each load on the same DOFs for three steps (the steps advanced two at a time where
+    they share them) and mode blocks of the threads and of REC_BLOCK that do not coincide:
+    q and the final state equal the serial kernel's exactly."""
     rng = np.random.default_rng(m)
     n, c, t0 = 40, 333, 17
     coef = rng.standard_normal((10, m)) * 0.3
     phi = rng.standard_normal((n, m))
     F = sp.csc_matrix(np.repeat(_load(n, t0 + c + 1).toarray(), 3, axis=1)[:, :t0 + c + 1])
     args = (F.indptr.astype(np.int64), F.indices.astype(np.int64), F.data)
-    back = rng.standard_normal((2, m))
     none = np.zeros((0, m))
     out = []
     for kernel, extra in ((mk.modal_recurrence, ()), (mk.modal_recurrence_parallel, (blocks,))):
         state = np.random.default_rng(9).standard_normal((3, m))
-        Q, D = np.empty((c, m)), np.empty((c, m))
-        kernel(coef, none, phi, *args, state, t0, Q, none, none, *extra, D, back, 1e-6)
-        out.append((Q, D, state))
+        Q = np.empty((c, m))
+        kernel(coef, none, phi, *args, state, t0, Q, none, none, *extra)
+        out.append((Q, state))
     for a, b in zip(*out, strict=True):
         np.testing.assert_array_equal(a, b)
 
@@ -284,14 +281,12 @@ def _run(system, n_modes, rates):
                                             (14, "modal")])
 def test_two_threads_give_the_one_thread_record(system, monkeypatch, n_modes, rates):
     """Every mode (48) or 14 with the static correction's lag, the refinement recomputing
-    its chunks (KEEP_BYTES = HOLD_BYTES = 0, chunks of 512 steps: second differences fused
-    into the recurrence and of the rows carried over) and every kernel call on the threads
+    its chunks (KEEP_BYTES = HOLD_BYTES = 0) and every kernel call on the threads
     (PARALLEL_WORK = 0): with the dense products whole the record (envelopes, steps,
     companions, histories, rates, read-outs) is the one-thread record bit for bit; with them
     split (every product, SPLIT_WORK = 0) it is within 1e-13 of each quantity's largest
     value (OpenBLAS's round-off by the pieces' shapes) and the steps of the extremes are
     the same."""
-    monkeypatch.setattr(modal_transient, "CHUNK_STEPS", 512)
     one = _run(system, n_modes, rates)
     monkeypatch.setattr(modal_transient, "KEEP_BYTES", 0)
     monkeypatch.setattr(modal_transient, "HOLD_BYTES", 0)

@@ -65,14 +65,6 @@ REC_BLOCK = 256
 FUSED_TERMS = 6
 
 
-@nb.njit(cache=True)
-def _difference_row(q_next, q, q_prev, h2, out):
-    """``out = (q_next − 2 q + q_prev) / h2`` in that order, no fastmath (second_difference's
-    bits, also where the recurrence that produced q_next has contraction)."""
-    for j in range(out.size):
-        out[j] = (q_next[j] - 2.0 * q[j] + q_prev[j]) / h2
-
-
 # Rows of a block's work array (flat, rows of REC_BLOCK: one base address and constant
 # offsets for all of them, in a loop that has few registers to spare): the ten rows of coef,
 # then q, q', p (state), the load being gathered.
@@ -151,22 +143,8 @@ def _padded_terms(indptr, indices, data, t, split, rk, fk):
         fk[a] = data[k] if split + a < hi else 0.0
 
 
-@nb.njit(cache=True, inline="always")
-def _difference_at(i, Q, back, h2, D, j0, j1):
-    """Row i of D: the second difference at the step before Q's row i (back: q at the two
-    steps before Q's first)."""
-    Di = D[i, j0:j1]
-    if i >= 2:
-        _difference_row(Q[i, j0:j1], Q[i - 1, j0:j1], Q[i - 2, j0:j1], h2, Di)
-    elif i == 1:
-        _difference_row(Q[1, j0:j1], Q[0, j0:j1], back[1, j0:j1], h2, Di)
-    else:
-        _difference_row(Q[0, j0:j1], back[1, j0:j1], back[0, j0:j1], h2, Di)
-
-
 @nb.njit(cache=True, fastmath=CONTRACT)
-def _recurrence_block(j0, j1, coef, p, phi, indptr, indices, data, state, t0, Q, Qd, Qdd, D,
-                      back, h2):
+def _recurrence_block(j0, j1, coef, p, phi, indptr, indices, data, state, t0, Q, Qd, Qdd):
     """:func:`modal_recurrence` of the modes ``j0 .. j1 − 1`` (one block, at most
     :data:`REC_BLOCK`), steps inside: two at a time where they load the same DOFs."""
     m = j1 - j0
@@ -181,7 +159,6 @@ def _recurrence_block(j0, j1, coef, p, phi, indptr, indices, data, state, t0, Q,
     given = p.shape[0] > 0
     keep_v = Qd.shape[0] > 0
     keep_a = Qdd.shape[0] > 0
-    diff = D.shape[0] > 0
     rk = np.zeros(FUSED_TERMS, dtype=np.int64)
     fk = np.zeros(FUSED_TERMS)
     fk2 = np.zeros(FUSED_TERMS)
@@ -206,9 +183,6 @@ def _recurrence_block(j0, j1, coef, p, phi, indptr, indices, data, state, t0, Q,
                 x1 = _terms(j, 0.0, f0, r0, f1, r1, f2, r2, f3, r3, f4, r4, f5, r5)
                 x2 = _terms(j, 0.0, g0, r0, g1, r1, g2, r2, g3, r3, g4, r4, g5, r5)
                 _advance2(j, x1, x2, ws, Qi, Q2)
-            if diff:
-                _difference_at(i, Q, back, h2, D, j0, j1)
-                _difference_at(i + 1, Q, back, h2, D, j0, j1)
             i += 2
             continue
         # The modal load's terms in the order of the loaded DOFs: those before ``split``
@@ -249,26 +223,22 @@ def _recurrence_block(j0, j1, coef, p, phi, indptr, indices, data, state, t0, Q,
                 Ai[j] = pp[j] - ws[8 * b + j] * qd[j] - ws[9 * b + j] * q[j]
         if keep_v:
             Qd[i, j0:j1] = qd
-        if diff:
-            _difference_at(i, Q, back, h2, D, j0, j1)
         i += 1
     for r in range(3):
         state[r, j0:j1] = ws[(_Q + r) * b:(_Q + r) * b + m]
 
 
 @nb.njit(cache=True)
-def _recurrence_modes(j0, j1, coef, p, phi, indptr, indices, data, state, t0, Q, Qd, Qdd, D,
-                      back, h2):
+def _recurrence_modes(j0, j1, coef, p, phi, indptr, indices, data, state, t0, Q, Qd, Qdd):
     """:func:`modal_recurrence` of the modes ``j0 .. j1 − 1`` alone (the others untouched),
     in blocks of :data:`REC_BLOCK` modes (each mode's operations as on its own)."""
     for b in range(j0, j1, REC_BLOCK):
         _recurrence_block(b, min(b + REC_BLOCK, j1), coef, p, phi, indptr, indices, data,
-                          state, t0, Q, Qd, Qdd, D, back, h2)
+                          state, t0, Q, Qd, Qdd)
 
 
-@nb.njit(cache=True)
-def modal_recurrence(coef, p, phi, indptr, indices, data, state, t0, Q, Qd, Qdd, D=None,
-                     back=None, h2=1.0):
+@nb.njit(cache=True, fastmath=FAST)
+def modal_recurrence(coef, p, phi, indptr, indices, data, state, t0, Q, Qd, Qdd):
     """Advance every mode over the chunk of steps ``t0 .. t0 + c − 1`` (c = Q.shape[0]).
 
     coef (10, m): P00, P01, P10, P11, G0q, G0v, G1q, G1v, 2ζω, ω². The modal load of the
@@ -276,49 +246,35 @@ def modal_recurrence(coef, p, phi, indptr, indices, data, state, t0, Q, Qd, Qdd,
     F (indptr, indices, data) and the mode shapes phi (n, m). state (3, m): q, q', p at step
     t0 − 1 (at t0 = 0: q0, q'0, unused), updated in place. Q, Qd, Qdd (c, m): q, q', q''
     at the steps (Qd or Qdd of shape (0, m): not kept).
-
-    D (c, m), if given: the central second difference of q at the step before each row's,
-    ``D[i] = (q_{t0+i} − 2 q_{t0+i−1} + q_{t0+i−2}) / h2`` (:func:`second_difference`'s
-    operations), computed as each row of Q is (in cache); back (2, m): q at the steps
-    t0 − 2 and t0 − 1. (At t0 = 0, D[0] is the difference of Q[0] and back: no step's.)
     """
-    if D is None:
-        none = np.empty((0, coef.shape[1]))
-        _recurrence_modes(0, coef.shape[1], coef, p, phi, indptr, indices, data, state, t0, Q,
-                          Qd, Qdd, none, none, h2)
-    else:
-        _recurrence_modes(0, coef.shape[1], coef, p, phi, indptr, indices, data, state, t0, Q,
-                          Qd, Qdd, D, back, h2)
+    _recurrence_modes(0, coef.shape[1], coef, p, phi, indptr, indices, data, state, t0, Q, Qd,
+                      Qdd)
 
 
-@nb.njit(cache=True, parallel=True)
+@nb.njit(cache=True, fastmath=FAST, parallel=True)
 def modal_recurrence_parallel(coef, p, phi, indptr, indices, data, state, t0, Q, Qd, Qdd,
-                              n_threads, D=None, back=None, h2=1.0):
+                              n_threads):
     """:func:`modal_recurrence` on ``n_threads`` of numba's threads (numba's current number,
     ``numba.get_num_threads()``, passed in: the function is then cacheable), one block of
     modes each (the modes are independent: the same numbers as one thread, bit for bit)."""
     bounds = thread_blocks(coef.shape[1], n_threads, ALIGN)
-    if D is None:
-        none = np.empty((0, coef.shape[1]))
-        for b in nb.prange(bounds.size - 1):
-            _recurrence_modes(bounds[b], bounds[b + 1], coef, p, phi, indptr, indices, data,
-                              state, t0, Q, Qd, Qdd, none, none, h2)
-    else:
-        for b in nb.prange(bounds.size - 1):
-            _recurrence_modes(bounds[b], bounds[b + 1], coef, p, phi, indptr, indices, data,
-                              state, t0, Q, Qd, Qdd, D, back, h2)
+    for b in nb.prange(bounds.size - 1):
+        _recurrence_modes(bounds[b], bounds[b + 1], coef, p, phi, indptr, indices, data, state,
+                          t0, Q, Qd, Qdd)
 
 
 @nb.njit(cache=True)
 def _second_difference_steps(i0, i1, Q, before, n_c, h2, R):
+    m = Q.shape[1]
     for i in range(i0, min(i1, n_c)):
-        _difference_row(Q[i + 1], Q[i], before if i == 0 else Q[i - 1], h2, R[i])
+        prev = before if i == 0 else Q[i - 1]
+        for j in range(m):
+            R[i, j] = (Q[i + 1, j] - 2.0 * Q[i, j] + prev[j]) / h2
 
 
 @nb.njit(cache=True)
-def backward_difference(Q, before, rows, h2, R):
-    """The run's last step (row ``rows − 1`` of Q, R): the backward difference, from Q and
-    ``before`` (q at the step before Q's first), as :func:`second_difference` takes it."""
+def _last_difference(Q, before, rows, h2, R):
+    """The run's last step: the backward difference."""
     i = rows - 1
     prev = before if i < 2 else Q[i - 2]
     for j in range(Q.shape[1]):
@@ -338,7 +294,7 @@ def second_difference(Q, before, t_start, rows, n_t, h2, R):
     n_c = min(rows, n_t - 1 - t_start)               # steps with a next one
     _second_difference_steps(0, n_c, Q, before, n_c, h2, R)
     if n_c < rows:
-        backward_difference(Q, before, rows, h2, R)
+        _last_difference(Q, before, rows, h2, R)
 
 
 @nb.njit(cache=True, parallel=True)
@@ -353,7 +309,7 @@ def second_difference_parallel(Q, before, t_start, rows, n_t, h2, R, n_threads):
     for b in nb.prange(bounds.size - 1):
         _second_difference_steps(bounds[b], bounds[b + 1], Q, before, n_c, h2, R)
     if n_c < rows:
-        backward_difference(Q, before, rows, h2, R)
+        _last_difference(Q, before, rows, h2, R)
 
 
 @nb.njit(cache=True)

@@ -31,7 +31,6 @@ import numpy as np
 
 from bridgedyn.solvers import envelope as env
 from bridgedyn.solvers.modal_kernels import (
-    backward_difference,
     lag_blocks,
     lag_level1,
     lag_level1_parallel,
@@ -249,8 +248,7 @@ class RecordedTransient:
         rows_max = max(t_end - t_start + 1 for t_start, _, t_end in plan)
         if not self.keep:
             if self._buffers is None:
-                # One row more for the rates: the fused second difference's spare first row.
-                self._buffers = (np.empty((rows_max, m)), np.empty((rows_max + 1, m)))
+                self._buffers = (np.empty((rows_max, m)), np.empty((rows_max, m)))
             Qbuf, Abuf = self._buffers
         for i, (t_start, t_stop, t_end) in enumerate(plan):
             if first:
@@ -283,33 +281,21 @@ class RecordedTransient:
                 Q[:k] = carry_q
                 if modal_rates:
                     A[:k] = carry_a
-            rows = t_stop - t_start + 1
-            prev = Q[0] if before is None else before       # q at t_start - 1 (or q0)
-            # The second difference of the chunk's own steps, computed as the recurrence
-            # produces each row (in cache), but for the rows it does not produce.
-            fused = second and (rates is None or rates[i]) and n_rows > k and n_t >= 2
-            if fused:
-                Rx = np.empty((rows + 1, m)) if self.keep or held else Abuf[:rows + 1]
-                R = Rx[1:]
-                if k >= 2:
-                    self._second_difference(Q, prev, t_start, k - 1, R)
-                back = np.stack((Q[k - 2] if k >= 2 else prev, Q[k - 1])) if k >= 1 else \
-                    np.stack((state[0], state[0]))
-                self._recurrence(coef, state, t_start + k, Q[k:], A[k:], Rx[k:n_rows], back)
-                if n_rows == rows:                           # the run's last step
-                    backward_difference(Q, prev, rows, h2, R)
-            elif n_rows > k:
+            if n_rows > k:
                 self._recurrence(coef, state, t_start + k, Q[k:], A[k:])
             carry_q = Q[t_stop - t_start:].copy()
             carry_a = A[t_stop - t_start:].copy() if modal_rates else None
-            if fused:
-                before = Q[rows - 2].copy()
-            elif second and rates is not None and not rates[i]:
+            rows = t_stop - t_start + 1
+            if second and rates is not None and not rates[i]:
                 R = None
                 before = Q[rows - 2].copy()
             elif second:
                 R = np.empty((rows, m)) if self.keep or held else Abuf[:rows]
-                self._second_difference(Q, prev, t_start, rows, R)
+                args = (Q, Q[0] if before is None else before, t_start, rows, n_t, h2, R)
+                if self._parallel(rows):
+                    second_difference_parallel(*args, self.threads)
+                else:
+                    second_difference(*args)
                 before = Q[rows - 2].copy()
             else:
                 R = A[:rows] if modal_rates else None
@@ -325,25 +311,15 @@ class RecordedTransient:
         """Whether a kernel call over ``steps`` steps of every mode takes numba's threads."""
         return self.threads > 1 and steps * self.m >= PARALLEL_WORK
 
-    def _recurrence(self, coef, state, t0, Q, A, D=None, back=None) -> None:
-        """The recurrence over Q's steps from t0 (the load from F; q' not kept), with the
-        second difference D of the steps before them (back: q at t0 − 2, t0 − 1)."""
+    def _recurrence(self, coef, state, t0, Q, A) -> None:
+        """The recurrence over Q's steps from t0 (the load from F; q' not kept)."""
         none = np.zeros((0, self.m))
         args = (coef, none, self.phi, self.indptr, self.indices, self.data, state, t0, Q, none,
                 A)
-        fused = () if D is None else (D, back, self.ms.dt ** 2)
         if self._parallel(Q.shape[0]):
-            modal_recurrence_parallel(*args, self.threads, *fused)
+            modal_recurrence_parallel(*args, self.threads)
         else:
-            modal_recurrence(*args, *fused)
-
-    def _second_difference(self, Q, before, t_start, rows, R) -> None:
-        """:func:`second_difference` of the chunk Q's first ``rows`` steps into R."""
-        args = (Q, before, t_start, rows, self.n_t, self.ms.dt ** 2, R)
-        if self._parallel(rows):
-            second_difference_parallel(*args, self.threads)
-        else:
-            second_difference(*args)
+            modal_recurrence(*args)
 
     # ---------------------------------------------------------------- run
     def run(self) -> Recorded:
