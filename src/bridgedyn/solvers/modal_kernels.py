@@ -60,7 +60,7 @@ CONTRACT = {"contract"}
 REC_BLOCK = 256
 
 #: Loaded DOFs a step whose load is gathered in the loop that advances the modes (in
-#: registers; fewer: zero loads); a step with more adds the others first, in
+#: registers): a step with fewer adds zero loads, one with more adds the others first, in
 #: order, into a row of its own. Six: a node load (one node's six DOFs).
 FUSED_TERMS = 6
 
