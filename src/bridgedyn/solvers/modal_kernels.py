@@ -149,6 +149,8 @@ def _recurrence_block(j0, j1, coef, p, phi, indptr, indices, data, state, t0, Q,
     :data:`REC_BLOCK`), steps inside: two at a time where they load the same DOFs."""
     m = j1 - j0
     b = REC_BLOCK
+    if m > b:                         # the work array's rows hold REC_BLOCK modes
+        raise ValueError("a block of the recurrence has more than REC_BLOCK modes")
     ws = np.zeros(_WS_ROWS * b)
     for r in range(10):
         ws[r * b:r * b + m] = coef[r, j0:j1]
