@@ -49,49 +49,194 @@ def thread_blocks(n, n_threads, align):
     return bounds
 
 
-@nb.njit(cache=True, fastmath=FAST)
-def _recurrence_modes(j0, j1, coef, p, phi, indptr, indices, data, state, t0, Q, Qd, Qdd):
-    """:func:`modal_recurrence` of the modes ``j0 .. j1 − 1`` alone (the others untouched)."""
-    p00, p01, p10, p11 = coef[0, j0:j1].copy(), coef[1, j0:j1].copy(), \
-        coef[2, j0:j1].copy(), coef[3, j0:j1].copy()
-    g0q, g0v, g1q, g1v = coef[4, j0:j1].copy(), coef[5, j0:j1].copy(), \
-        coef[6, j0:j1].copy(), coef[7, j0:j1].copy()
-    c2, w2 = coef[8, j0:j1].copy(), coef[9, j0:j1].copy()
-    q, qd, pp = state[0, j0:j1].copy(), state[1, j0:j1].copy(), state[2, j0:j1].copy()
+#: Contraction only (a * b + c as one FMA): the recurrence has no reduction to reorder, and
+#: without re-association each mode's expression compiles to the same operations whatever
+#: the loops around it (the same bits as the fastmath build of the same source, checked).
+CONTRACT = {"contract"}
+
+#: Modes the recurrence advances together over a run of steps: their coefficients, states
+#: and pieces of the loaded rows of phi (~20 rows of 2 KB) stay in L1 (48 KB) from step to
+#: step. A multiple of :data:`ALIGN`.
+REC_BLOCK = 256
+
+#: Loaded DOFs a step whose load is gathered in the loop that advances the modes (in
+#: registers): a step with fewer adds zero loads, one with more adds the others first, in
+#: order, into a row of its own. Six: a node load (one node's six DOFs).
+FUSED_TERMS = 6
+
+
+# Rows of a block's work array (flat, rows of REC_BLOCK: one base address and constant
+# offsets for all of them, in a loop that has few registers to spare): the ten rows of coef,
+# then q, q', p (state), the load being gathered.
+_Q, _QD, _PP, _PI, _WS_ROWS = 10, 11, 12, 13, 14
+
+
+@nb.njit(cache=True, fastmath=CONTRACT, inline="always")
+def _next(j, q, qd, pp, x, ws):
+    """Mode j's (q, q') one step on from (q, q', p) with the next load x:
+    ``x_{t+1} = P x_t + G0 p_t + G1 p_{t+1}`` (ws: the block's work array)."""
+    b = REC_BLOCK
+    qn = ws[j] * q + ws[b + j] * qd + ws[4 * b + j] * pp + ws[6 * b + j] * x
+    vn = ws[2 * b + j] * q + ws[3 * b + j] * qd + ws[5 * b + j] * pp + ws[7 * b + j] * x
+    return qn, vn
+
+
+@nb.njit(cache=True, fastmath=CONTRACT, inline="always")
+def _advance(j, x, ws, Qi):
+    """Mode j one step on with the load x, its state in ws updated, q into Qi."""
+    b = REC_BLOCK
+    qn, vn = _next(j, ws[_Q * b + j], ws[_QD * b + j], ws[_PP * b + j], x, ws)
+    ws[_Q * b + j] = qn
+    ws[_QD * b + j] = vn
+    ws[_PP * b + j] = x
+    Qi[j] = qn
+
+
+@nb.njit(cache=True, fastmath=CONTRACT, inline="always")
+def _advance2(j, x1, x2, ws, Q1, Q2):
+    """Mode j two steps on with the loads x1, x2 (each step's operations as in
+    :func:`_advance`; the coefficients and state loaded once), q into Q1 and Q2."""
+    b = REC_BLOCK
+    q1, v1 = _next(j, ws[_Q * b + j], ws[_QD * b + j], ws[_PP * b + j], x1, ws)
+    q2, v2 = _next(j, q1, v1, x1, x2, ws)
+    ws[_Q * b + j] = q2
+    ws[_QD * b + j] = v2
+    ws[_PP * b + j] = x2
+    Q1[j] = q1
+    Q2[j] = q2
+
+
+@nb.njit(cache=True, fastmath=CONTRACT, inline="always")
+def _terms(j, x, f0, r0, f1, r1, f2, r2, f3, r3, f4, r4, f5, r5):
+    """``x + f0 r0[j] + … + f5 r5[j]``, one term after the other (as pi += f row)."""
+    x += f0 * r0[j]
+    x += f1 * r1[j]
+    x += f2 * r2[j]
+    x += f3 * r3[j]
+    x += f4 * r4[j]
+    x += f5 * r5[j]
+    return x
+
+
+@nb.njit(cache=True)
+def _same_rows(indptr, indices, t):
+    """Whether steps t and t + 1 load the same DOFs, in the same order, FUSED_TERMS at most
+    (their modal loads then come from the same rows of phi, read once for both)."""
+    lo, hi, lo2 = indptr[t], indptr[t + 1], indptr[t + 1]
+    if hi - lo > FUSED_TERMS or indptr[t + 2] - lo2 != hi - lo:
+        return False
+    same = True
+    for a in range(hi - lo):
+        same = same and indices[lo + a] == indices[lo2 + a]
+    return same
+
+
+@nb.njit(cache=True)
+def _padded_terms(indptr, indices, data, t, split, rk, fk):
+    """Rows (rk) and loads (fk) of the last FUSED_TERMS terms of step t's modal load (from
+    ``split``); past the step's last, zero loads on its last row (adding ±0 to a sum that
+    is never −0, as it starts from +0: the same bits; phi finite)."""
+    lo, hi = indptr[t], indptr[t + 1]
+    for a in range(FUSED_TERMS):
+        k = min(split + a, hi - 1)
+        rk[a] = indices[k] if k >= lo else 0
+        fk[a] = data[k] if split + a < hi else 0.0
+
+
+@nb.njit(cache=True, fastmath=CONTRACT)
+def _recurrence_block(j0, j1, coef, p, phi, indptr, indices, data, state, t0, Q, Qd, Qdd):
+    """:func:`modal_recurrence` of the modes ``j0 .. j1 − 1`` (one block, at most
+    :data:`REC_BLOCK`), steps inside: two at a time where they load the same DOFs."""
     m = j1 - j0
+    b = REC_BLOCK
+    if m > b:                         # the work array's rows hold REC_BLOCK modes
+        raise ValueError("a block of the recurrence has more than REC_BLOCK modes")
+    ws = np.zeros(_WS_ROWS * b)
+    for r in range(10):
+        ws[r * b:r * b + m] = coef[r, j0:j1]
+    for r in range(3):
+        ws[(_Q + r) * b:(_Q + r) * b + m] = state[r, j0:j1]
+    q, qd, pp = ws[_Q * b:_Q * b + m], ws[_QD * b:_QD * b + m], ws[_PP * b:_PP * b + m]
+    pi = ws[_PI * b:_PI * b + m]      # zero but while a step's load is gathered into it
     given = p.shape[0] > 0
     keep_v = Qd.shape[0] > 0
     keep_a = Qdd.shape[0] > 0
-    pi = np.empty(m)
-    for i in range(Q.shape[0]):
+    rk = np.zeros(FUSED_TERMS, dtype=np.int64)
+    fk = np.zeros(FUSED_TERMS)
+    fk2 = np.zeros(FUSED_TERMS)
+    c = Q.shape[0]
+    i = 0
+    while i < c:
         t = t0 + i
+        Qi = Q[i, j0:j1]
+        pair = not (given or keep_a or keep_v) and t > 0 and i + 1 < c and \
+            _same_rows(indptr, indices, t)
+        if pair:
+            _padded_terms(indptr, indices, data, t, indptr[t], rk, fk)
+            _padded_terms(indptr, indices, data, t + 1, indptr[t + 1], rk, fk2)
+            # Views taken whatever the condition (an array chosen by one costs reference
+            # counting at every step), indexed with j from 0 (no wraparound: unit stride).
+            r0, r1, r2 = phi[rk[0], j0:j1], phi[rk[1], j0:j1], phi[rk[2], j0:j1]
+            r3, r4, r5 = phi[rk[3], j0:j1], phi[rk[4], j0:j1], phi[rk[5], j0:j1]
+            f0, f1, f2, f3, f4, f5 = fk[0], fk[1], fk[2], fk[3], fk[4], fk[5]
+            g0, g1, g2, g3, g4, g5 = fk2[0], fk2[1], fk2[2], fk2[3], fk2[4], fk2[5]
+            Q2 = Q[i + 1, j0:j1]
+            for j in range(m):
+                x1 = _terms(j, 0.0, f0, r0, f1, r1, f2, r2, f3, r3, f4, r4, f5, r5)
+                x2 = _terms(j, 0.0, g0, r0, g1, r1, g2, r2, g3, r3, g4, r4, g5, r5)
+                _advance2(j, x1, x2, ws, Qi, Q2)
+            i += 2
+            continue
+        # The modal load's terms in the order of the loaded DOFs: those before ``split``
+        # into pi, the others (FUSED_TERMS at most) added in the loop that advances the modes.
+        lo, hi = (0, 0) if given else (indptr[t], indptr[t + 1])
+        split = hi if t == 0 else max(lo, hi - FUSED_TERMS)
         if given:
             pi[:] = p[i, j0:j1]
-        else:
-            pi[:] = 0.0
-            for k in range(indptr[t], indptr[t + 1]):
-                f = data[k]
-                row = phi[indices[k], j0:j1]
-                for j in range(m):
-                    pi[j] += f * row[j]
-        if t > 0:
+        for k in range(lo, split):
+            f = data[k]
+            row = phi[indices[k], j0:j1]
             for j in range(m):
-                qn = p00[j] * q[j] + p01[j] * qd[j] + g0q[j] * pp[j] + g1q[j] * pi[j]
-                vn = p10[j] * q[j] + p11[j] * qd[j] + g0v[j] * pp[j] + g1v[j] * pi[j]
-                q[j], qd[j] = qn, vn
-        Qi = Q[i, j0:j1]
-        for j in range(m):
-            Qi[j] = q[j]
-            pp[j] = pi[j]
+                pi[j] += f * row[j]
+        if t == 0:                    # the initial state: no step, its load kept
+            Qi[:] = q
+            pp[:] = pi
+        elif given:
+            for j in range(m):
+                _advance(j, pi[j], ws, Qi)
+        else:
+            _padded_terms(indptr, indices, data, t, split, rk, fk)
+            r0, r1, r2 = phi[rk[0], j0:j1], phi[rk[1], j0:j1], phi[rk[2], j0:j1]
+            r3, r4, r5 = phi[rk[3], j0:j1], phi[rk[4], j0:j1], phi[rk[5], j0:j1]
+            f0, f1, f2, f3, f4, f5 = fk[0], fk[1], fk[2], fk[3], fk[4], fk[5]
+            if split > lo:            # the first terms in pi
+                for j in range(m):
+                    _advance(j, _terms(j, pi[j], f0, r0, f1, r1, f2, r2, f3, r3, f4, r4, f5,
+                                       r5), ws, Qi)
+            else:                     # all of them here (the same +0 start as pi's)
+                for j in range(m):
+                    _advance(j, _terms(j, 0.0, f0, r0, f1, r1, f2, r2, f3, r3, f4, r4, f5,
+                                       r5), ws, Qi)
+        if given or split > lo:
+            pi[:] = 0.0
         if keep_a:
             Ai = Qdd[i, j0:j1]
             for j in range(m):
-                Ai[j] = pi[j] - c2[j] * qd[j] - w2[j] * q[j]
+                Ai[j] = pp[j] - ws[8 * b + j] * qd[j] - ws[9 * b + j] * q[j]
         if keep_v:
             Qd[i, j0:j1] = qd
-    state[0, j0:j1] = q
-    state[1, j0:j1] = qd
-    state[2, j0:j1] = pp
+        i += 1
+    for r in range(3):
+        state[r, j0:j1] = ws[(_Q + r) * b:(_Q + r) * b + m]
+
+
+@nb.njit(cache=True)
+def _recurrence_modes(j0, j1, coef, p, phi, indptr, indices, data, state, t0, Q, Qd, Qdd):
+    """:func:`modal_recurrence` of the modes ``j0 .. j1 − 1`` alone (the others untouched),
+    in blocks of :data:`REC_BLOCK` modes (each mode's operations as on its own)."""
+    for b in range(j0, j1, REC_BLOCK):
+        _recurrence_block(b, min(b + REC_BLOCK, j1), coef, p, phi, indptr, indices, data,
+                          state, t0, Q, Qd, Qdd)
 
 
 @nb.njit(cache=True, fastmath=FAST)
