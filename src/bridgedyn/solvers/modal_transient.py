@@ -69,7 +69,7 @@ RATE_LEVELS = (16, 4, 1)
 #: refinement passes recompute them instead (from each chunk's starting state).
 KEEP_BYTES = 256 * 2 ** 20
 
-#: Memory [bytes] of the chunks held from one pass for the later ones when the states are
+#: Memory [bytes] of the chunks the first pass holds for the refinement pass when the states are
 #: not kept (whole chunks, the first computed). Measured on the paper case (every mode,
 #: 80 km/h, 60 chunks; 15 Dec 2026, one BLAS thread, the machine shared): 256 MiB (22
 #: chunks) 1.84 -> 1.71 s a transient, 128 MiB 1.80 s; the direct case's peak resident
@@ -240,7 +240,7 @@ class RecordedTransient:
             plan.append((t_start, t_stop, t_end))
         return plan
 
-    def chunks(self, wanted=None, rates=None, hold=False):
+    def chunks(self, wanted=None, rates=None):
         """(first step, Q, R) of each time chunk; Q (rows, m) holds q at the steps
         ``first .. first + rows − 1`` (the last row is the next chunk's first), R the rates
         of the rate rows' states there: q'' of the modal equations, or (``rates="second
@@ -251,10 +251,9 @@ class RecordedTransient:
         every chunk); ``rates`` (bool per chunk; None: every chunk): the chunks whose second
         difference is needed (R is None in the others; the first pass computes every
         chunk's). The first pass holds the chunks it computes first (within
-        :data:`HOLD_BYTES`, each in arrays of its own); a later pass takes them instead of
-        computing them again, and lets them go unless ``hold`` (a pass after it needs
-        them). Without kept states, Q and R are views of buffers that the next chunk
-        overwrites."""
+        :data:`HOLD_BYTES`, each in arrays of its own); the refinement pass takes them
+        instead of computing them again, and lets them go. Without kept states, Q and R are
+        views of buffers that the next chunk overwrites."""
         plan = self._plan()
         if self._kept:
             yield from (item for i, item in enumerate(self._kept)
@@ -286,7 +285,7 @@ class RecordedTransient:
                 continue
             elif i in self._held:
                 rows = t_stop - t_start + 1
-                Q, R = self._held[i] if hold else self._held.pop(i)
+                Q, R = self._held.pop(i)
                 yield t_start, Q[:rows], R
                 continue
             else:
