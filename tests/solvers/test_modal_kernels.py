@@ -60,9 +60,9 @@ def _numpy_recurrence(coef, phi, F, q0, v0, n_t):
 def test_recurrence_is_the_numpy_recurrence(m, per_step, run):
     """Mode counts below, at and above a block (REC_BLOCK) and loads of fewer, as many and
     more DOFs a step than the loop gathers (FUSED_TERMS), new DOFs every step or the same
-    over runs of steps (two steps at a time), in chunks (state carried):
-    q equals the NumPy evaluation to 1e-13 of each mode's largest |q| (measured 5e-15), and
-    q'' is ``p − 2ζω q' − ω² q`` of the same step (1e-13)."""
+    over runs of steps (two steps at a time where q' and q'' are not kept), in chunks (state
+    carried): q equals the NumPy evaluation to 1e-13 of each mode's largest |q| (measured
+    5e-15), and q'' is ``p − 2ζω q' − ω² q`` of the same step (1e-13)."""
     coef, phi, F = _problem(m, per_step=per_step, seed=m + per_step, run=run)
     n_t = F.shape[1]
     rng = np.random.default_rng(1)
@@ -80,6 +80,12 @@ def test_recurrence_is_the_numpy_recurrence(m, per_step, run):
     assert np.max(np.abs(A - rates) / (np.abs(rates).max(axis=0) + 1e-300)) <= 1e-13
     np.testing.assert_array_equal(state[0], Q[-1])
     np.testing.assert_array_equal(state[1], Qd[-1])
+    # Without q' and q'' kept, steps that load the same DOFs go two at a time: the same q.
+    state = np.vstack([q0, v0, np.zeros(m)])
+    Qp = np.empty((n_t, m))
+    for t0, t1 in ((0, 250), (250, 251), (251, n_t)):
+        mk.modal_recurrence(coef, none, phi, *_csc(F), state, t0, Qp[t0:t1], none, none)
+    assert np.max(np.abs(Qp - ref) / scale) <= 1e-13
 
 
 @pytest.mark.parametrize("m", [8, 300])

@@ -208,8 +208,8 @@ def test_the_refinement_recomputes_only_the_chunks_it_needs(problem, monkeypatch
 
 
 @pytest.mark.parametrize("rates", ["modal", "second difference"])
-def test_chunks_held_by_the_first_refinement_are_not_computed_again(problem, monkeypatch,
-                                                                    rates):
+def test_chunks_held_by_the_first_pass_are_not_computed_again(problem, monkeypatch,
+                                                            rates):
     """Without kept states (KEEP_BYTES = 0) but room to hold chunks (HOLD_BYTES), the first
     pass holds the chunks it computes and the refinement pass takes them instead of
     running the recurrence again: fewer recurrence calls than without room, and
@@ -383,6 +383,15 @@ def test_single_precision_chord_bounds_never_fall_below_the_exact_product():
     modal_transient._Search._chord_bounds(SimpleNamespace(maps=maps), res, out, 1)
     exact = np.array([[math.fsum(res[b] * A[r]) for r in range(40)] for b in range(20)])
     assert (out >= exact).all() and (out <= exact * (1 + 2.0 ** -7)).all()
+    # Beyond single precision's range (a residual of 1e39 beside zero coefficients: inf × 0
+    # would be NaN): the double-precision product, exact as in double.
+    A = np.zeros((3, 4))
+    A[0, 0], A[1, 1:] = 2.0, 1.0
+    res = np.array([[1e39, 1.0, 0.0, 3.0]])
+    maps = modal_transient.OutputMaps(A, None, None)
+    out = np.empty((1, 3))
+    modal_transient._Search._chord_bounds(SimpleNamespace(maps=maps), res, out, 1)
+    np.testing.assert_array_equal(out, [[2e39, 4.0, 0.0]])
 
 
 def test_block_products_gathered_over_chunks_give_the_same_record(problem, monkeypatch):
@@ -395,8 +404,11 @@ def test_block_products_gathered_over_chunks_give_the_same_record(problem, monke
     monkeypatch.setattr(modal_transient, "CHUNK_STEPS", 256)
     for keep in (modal_transient.KEEP_BYTES, 0):
         monkeypatch.setattr(modal_transient, "KEEP_BYTES", keep)
-        monkeypatch.setattr(modal_transient, "STAGE_BLOCKS", 128)
-        gathered = ms.run_recorded(F, _recorder(K.shape[0], n_t))
         monkeypatch.setattr(modal_transient, "STAGE_BLOCKS", 1)
         alone = ms.run_recorded(F, _recorder(K.shape[0], n_t))
-        _assert_same(gathered, alone, tol=1e-13)
+        # 128: one flush at the end (97 blocks); 20 and 3: flushes within the run, of
+        # gatherings that do not divide a chunk's 8 blocks (the lag's share after each).
+        for stage in (128, 20, 3):
+            monkeypatch.setattr(modal_transient, "STAGE_BLOCKS", stage)
+            gathered = ms.run_recorded(F, _recorder(K.shape[0], n_t))
+            _assert_same(gathered, alone, tol=1e-13)

@@ -1,4 +1,4 @@
-"""The vehicle's Newmark filter: its compiled recurrence and its kept work arrays."""
+"""The vehicle's Newmark filter: its compiled recurrence and its in-place sums."""
 
 import numpy as np
 

@@ -194,7 +194,8 @@ def test_contact_forces_with_the_static_loads_given_are_the_same():
     k, c, w = v.tyre_stiffness[:, None], v.tyre_damping[:, None], v.wheel_dof
     ref = static[:, None] + (k * (road - u[w]) + c * (rate - vel[w]))
     assert np.array_equal(contact_forces(v, u, vel, road, rate), ref)
-    assert np.array_equal(contact_forces(v, np.asfortranarray(u), vel, road[:, ::1], rate), ref)
+    assert np.array_equal(contact_forces(v, np.asfortranarray(u), vel, np.asfortranarray(road),
+                                         rate), ref)
     z = np.zeros((n_w, n_t))
     rest = contact_forces(v, np.zeros((v.n_dof, n_t)), np.zeros((v.n_dof, n_t)), z, z, static)
     assert abs(rest[:, 0].sum() - v.weight) < 1e-12 * v.weight

@@ -14,10 +14,11 @@ companion's value there are found by branch and bound on blocks of steps:
   :data:`bridgedyn.solvers.modal_transient.OUTPUT_LEVELS`, ``RATE_LEVELS``), depth first, the most
   promising first, down to the single steps.
 
-A block is discarded only if its bound is strictly below a value that is attained, so
-the result is the discrete extreme itself (ties: the first step), as a full evaluation
-gives, to the round-off of the dot products (the bound is widened by
-:data:`TOLERANCE` times the output's scale to cover it).
+A block is discarded only if its bound is strictly below a value that is attained, or
+equal to it and the block starts after the first step known to attain it (it can at best
+tie later, and a tie goes to the first step), so the result is the discrete extreme itself
+(ties: the first step), as a full evaluation gives, to the round-off of the dot products
+(the bound is widened by :data:`TOLERANCE` times the output's scale to cover it).
 
 On several threads (:func:`bridgedyn.threads.kernel_threads` of the caller: numba's count,
 1 in a process forked after numba's threads started; one thread runs the serial kernels)
@@ -287,6 +288,7 @@ def refine_block(X, t0, owned, levels, pairs, A, absA, B, live, tail, y0, y1, bo
     plain = nc == A.shape[1]
     cbuf = np.empty(0 if plain else nc)
     acbuf = np.empty(0 if plain else nc)
+    cc = np.empty(0 if plain else nc)
     c, ac = A[0], absA[0]
     yv = np.empty(n + 1)
     seen = np.zeros(n + 1, dtype=np.int64)
@@ -392,7 +394,6 @@ def refine_block(X, t0, owned, levels, pairs, A, absA, B, live, tail, y0, y1, bo
             elif plain:
                 comp_val[r, s] = _dot(A[cr], X, bb_t)
             else:
-                cc = np.empty(nc)
                 _coefficients(cr, 1.0, A, B, live, tail, cc)
                 comp_val[r, s] = _dot(cc, X, bb_t)
 

@@ -275,7 +275,7 @@ class ModalSuperposition:
         E = np.zeros((self.n, small.size))
         E[small, np.arange(small.size)] = 1.0
         X = self._k_solve(E)[other]           # K^-1[other, small], a new array
-        modal = (self.phi / self.omega ** 2)[rows] @ self.phi[cols].T
+        modal = (self.phi[rows] / self.omega ** 2) @ self.phi[cols].T
         if transpose:
             return X.T - modal
         X -= modal                            # in place: the same numbers, one array less

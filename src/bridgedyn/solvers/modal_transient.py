@@ -66,7 +66,7 @@ OUTPUT_LEVELS = (32, 8)
 RATE_LEVELS = (16, 4, 1)
 
 #: Largest memory [bytes] of the kept states (q and q'' of every step) before the
-#: refinement passes recompute them instead (from each chunk's starting state).
+#: refinement pass recomputes them instead (from each chunk's starting state).
 KEEP_BYTES = 256 * 2 ** 20
 
 #: Memory [bytes] of the chunks the first pass holds for the refinement pass when the states are
@@ -149,7 +149,8 @@ def dense_product(X, AT, out, threads: int) -> None:
 
 def single_up(x: np.ndarray) -> np.ndarray:
     """x (>= 0) in single precision, each value rounded up (never below x)."""
-    y = x.astype(np.float32)
+    with np.errstate(over="ignore"):              # beyond its range: inf, an upper bound
+        y = x.astype(np.float32)
     low = y < x
     y[low] = np.nextafter(y[low], np.float32(np.inf))
     return y
@@ -199,7 +200,7 @@ class RecordedTransient:
         self.keep = self.searching and 2 * self.m * self.n_t * 8 <= KEEP_BYTES
         self._kept: list = []
         self._marks: list = []           # each chunk's starting state (first pass)
-        self._held: dict = {}            # chunks computed once, for the later passes
+        self._held: dict = {}            # chunks computed once, for the refinement pass
         self._held_bytes = 0
         self._buffers = None
         # numba's threads of the calling thread (bridgedyn.run.run_scenario sets them): the
@@ -488,8 +489,9 @@ class _Search:
         return bool(self.pair_ptr[bi1] > self.pair_ptr[bi0])
 
     def first_pass(self, t_start, X, own) -> np.ndarray:
-        """Block end values and bounds of every row; every step of the dense rows (returned,
-        time-major (own, n_dense))."""
+        """Block end values and bounds of every row (computed as the blocks gather:
+        :meth:`_stage`; all of them once the last chunk has passed); every step of the dense
+        rows (returned, time-major (own, n_dense))."""
         run = self.run
         bi0, bi1 = self._blocks_in(t_start, X.shape[0])
         last = bi1 == self.n_b
@@ -532,6 +534,7 @@ class _Search:
         self._staged = k + n
         if last:
             self._flush(last=True)
+            self._stage_e = self._stage_r = None
 
     def _flush(self, last: bool = False) -> None:
         k = self._staged
@@ -559,17 +562,25 @@ class _Search:
         from the columns' chord residuals res (n_blocks, m). With up to
         :data:`CHORD_SINGLE_MAX` columns, a single-precision product of the factors rounded
         up, widened to cover its round-off (:data:`CHORD_WIDEN`) and underflow (a row with a
-        non-zero coefficient gets (m + Σ|A_r|) smallest subnormals more; a zero row stays
-        zero: its bound is exact). A bound only prunes: the envelopes are the same numbers
-        as with the double-precision product."""
+        non-zero coefficient gets (m + Σ|A_r|) smallest subnormals more, which assumes
+        gradual underflow, NumPy's default; a zero row stays zero: its bound is exact); a
+        product beyond single precision's range is done again in double. A bound only
+        prunes: the envelopes are the same numbers as with the double-precision product."""
         maps = self.maps
         if res.shape[1] > CHORD_SINGLE_MAX:
             dense_product(res, maps.absA.T, out, threads)
             return
         low = np.empty(out.shape, dtype=np.float32)
-        # Widened before rounding: at least res, but for what a subnormal loses (< 2⁻¹⁵⁰).
-        res32 = (res * (1.0 + 2.0 ** -22)).astype(np.float32)
-        dense_product(res32, maps.absA32.T, low, threads)
+        with np.errstate(over="ignore", invalid="ignore"):     # checked below
+            # Widened before rounding: at least res, but for what a subnormal loses.
+            res32 = (res * (1.0 + 2.0 ** -22)).astype(np.float32)
+            dense_product(res32, maps.absA32.T, low, threads)
+        ok = np.isfinite(low if maps.finite.all() else low[:, maps.finite]).all()
+        if not ok:
+            # Beyond single precision's range (inf, and inf × 0 = NaN, would drop blocks; the
+            # rows with non-finite coefficients are evaluated at every step).
+            dense_product(res, maps.absA.T, out, threads)
+            return
         np.multiply(low, CHORD_WIDEN, out=out)
         out += maps.floor
 
