@@ -209,14 +209,10 @@ def _recurrence_block(j0, j1, coef, p, phi, indptr, indices, data, state, t0, Q,
             r0, r1, r2 = phi[rk[0], j0:j1], phi[rk[1], j0:j1], phi[rk[2], j0:j1]
             r3, r4, r5 = phi[rk[3], j0:j1], phi[rk[4], j0:j1], phi[rk[5], j0:j1]
             f0, f1, f2, f3, f4, f5 = fk[0], fk[1], fk[2], fk[3], fk[4], fk[5]
-            if split > lo:            # the first terms in pi
-                for j in range(m):
-                    _advance(j, _terms(j, pi[j], f0, r0, f1, r1, f2, r2, f3, r3, f4, r4, f5,
-                                       r5), ws, Qi)
-            else:                     # all of them here (the same +0 start as pi's)
-                for j in range(m):
-                    _advance(j, _terms(j, 0.0, f0, r0, f1, r1, f2, r2, f3, r3, f4, r4, f5,
-                                       r5), ws, Qi)
+            # pi holds the first terms (+0 where there are none: the pair's start).
+            for j in range(m):
+                _advance(j, _terms(j, pi[j], f0, r0, f1, r1, f2, r2, f3, r3, f4, r4, f5, r5),
+                         ws, Qi)
         if given or split > lo:
             pi[:] = 0.0
         if keep_a:
